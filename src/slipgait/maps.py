@@ -1,0 +1,540 @@
+"""Public one-step maps: validated inputs, degrees in, named results out.
+
+Everything here wraps a kernel of :mod:`slipgait.core.maps`; this layer checks
+the inputs, converts degrees to radians, allocates the output buffers and turns
+integer codes into names.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .core import layout
+from .core import maps as kernels
+from .core.outcomes import (
+    CHART_NAMES,
+    GAIT_GR,
+    GAIT_NAMES,
+    GAIT_R,
+    GAIT_W,
+    OUTCOME_NAMES,
+    SUCCESS,
+    WRONG_GAIT,
+)
+from .params import Params, Tolerances, check_alpha_deg, check_gait
+
+__all__ = [
+    "StepResult",
+    "Trajectory",
+    "step",
+    "step_arrays",
+    "sweep",
+    "gait_view",
+    "iterate",
+    "constant_alpha_steps",
+    "trajectory",
+    "gait_code",
+]
+
+_GAIT_CODES = {"R": GAIT_R, "W": GAIT_W, "GR": GAIT_GR}
+
+
+def gait_code(gait: str) -> int:
+    """Integer label of a gait name (R -> 1, W -> 2, GR -> 3)."""
+    return _GAIT_CODES[check_gait(gait)]
+
+
+def _none_if_nan(x: float) -> float | None:
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """Outcome of one step on the section S.
+
+    Attributes
+    ----------
+    ok : bool
+        True when a step of the requested gait reached S.
+    outcome : int
+        Outcome code (:data:`slipgait.OUTCOME_NAMES`).
+    outcome_name : str
+        Name of the code.
+    gait : str or None
+        Label of the step that actually happened ("R", "W", "GR"), None if none.
+    r, vy, vx : float
+        Section point after the step [m, m/s, m/s]; NaN when not ok.
+    step_time : float
+        Time from S to S [s]; NaN when not ok.
+    step_length : float
+        Distance between the stance feet at the two crossings of S [m].
+    energy_error : float
+        |E_after - E| [J]; NaN when not ok.
+    """
+
+    ok: bool
+    outcome: int
+    outcome_name: str
+    gait: str | None
+    r: float
+    vy: float
+    vx: float
+    step_time: float
+    step_length: float
+    energy_error: float
+
+    @classmethod
+    def from_buffer(cls, requested: int, code: int, out: NDArray) -> StepResult:
+        label = int(out[layout.OUT_GAIT]) if math.isfinite(out[layout.OUT_GAIT]) else 0
+        ok = code == SUCCESS
+        return cls(
+            ok=ok,
+            outcome=int(code),
+            outcome_name=OUTCOME_NAMES[int(code)],
+            gait=GAIT_NAMES[label] if label else None,
+            r=float(out[layout.OUT_R]),
+            vy=float(out[layout.OUT_VY]),
+            vx=float(out[layout.OUT_VX]),
+            step_time=float(out[layout.OUT_STEP_TIME]),
+            step_length=float(out[layout.OUT_STEP_LENGTH]),
+            energy_error=float(out[layout.OUT_ENERGY_ERROR]),
+        )
+
+    def as_dict(self) -> dict:
+        """JSON-ready dict (NaN becomes None)."""
+        return {
+            "ok": self.ok,
+            "outcome": self.outcome_name,
+            "outcome_code": self.outcome,
+            "gait": self.gait,
+            "r": _none_if_nan(self.r) if self.ok else None,
+            "vy": _none_if_nan(self.vy) if self.ok else None,
+            "vx": _none_if_nan(self.vx) if self.ok else None,
+            "step_time": _none_if_nan(self.step_time),
+            "step_length": _none_if_nan(self.step_length),
+            "energy_error": _none_if_nan(self.energy_error),
+        }
+
+
+def step(
+    gait: str,
+    r: float,
+    vy: float,
+    alpha_deg: float,
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+) -> StepResult:
+    """One step of ``gait`` from the section point (r, vy) at angle of attack alpha.
+
+    Parameters
+    ----------
+    gait : {"R", "W", "GR"}
+        Running, walking or grounded running. W and GR are the double-support map
+        with the other label counted as a failure (``wrong_gait``).
+    r : float
+        Leg length on S [m].
+    vy : float
+        Vertical speed on S [m/s].
+    alpha_deg : float
+        Angle of attack from the horizontal [degree], in (0, 90].
+    params : Params, optional
+        Model parameters and energy (default: the paper's Table I).
+    tol : Tolerances, optional
+        Integrator settings.
+
+    Returns
+    -------
+    StepResult
+
+    Raises
+    ------
+    ValueError
+        Unknown gait, alpha outside (0, 90], or (r, vy) not on the energy disk.
+    """
+    params = params or Params()
+    tol = tol or Tolerances()
+    code_gait = gait_code(gait)
+    alpha = check_alpha_deg(alpha_deg)
+    params.check_point(r, vy)
+    out = np.empty(layout.N_OUT)
+    rec = np.empty((0, layout.N_SAMPLE))
+    count = np.zeros(1, dtype=np.int64)
+    code = kernels.gait_map(
+        code_gait,
+        float(r),
+        float(vy),
+        math.radians(alpha),
+        params.model_array(),
+        tol.tol_array(),
+        out,
+        rec,
+        count,
+        0.0,
+        0.0,
+        0.0,
+    )
+    return StepResult.from_buffer(code_gait, code, out)
+
+
+def _as_1d(name: str, values: ArrayLike) -> NDArray[np.float64]:
+    a = np.ascontiguousarray(np.atleast_1d(np.asarray(values, dtype=float)))
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be one-dimensional, got shape {a.shape}")
+    return a
+
+
+def _alphas_rad(alphas_deg: ArrayLike) -> NDArray[np.float64]:
+    a = _as_1d("alphas_deg", alphas_deg)
+    bad = ~np.isfinite(a) | (a <= 0.0) | (a > 90.0)
+    if bad.any():
+        raise ValueError(f"alpha must lie in (0, 90] degrees, got {a[bad][0]!r}")
+    return np.radians(a)
+
+
+def _unpack(out: NDArray, outcome: NDArray) -> dict[str, NDArray]:
+    return {
+        "r": out[..., layout.OUT_R],
+        "vy": out[..., layout.OUT_VY],
+        "vx": out[..., layout.OUT_VX],
+        "outcome": outcome.astype(np.int8),
+        "gait": np.nan_to_num(out[..., layout.OUT_GAIT], nan=0.0).astype(np.int8),
+        "step_time": out[..., layout.OUT_STEP_TIME],
+        "step_length": out[..., layout.OUT_STEP_LENGTH],
+        "energy_error": out[..., layout.OUT_ENERGY_ERROR],
+    }
+
+
+def step_arrays(
+    gait: str,
+    r: ArrayLike,
+    vy: ArrayLike,
+    alpha_deg: ArrayLike,
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+) -> dict[str, NDArray]:
+    """One ``gait`` step for each element of the broadcast arrays (r, vy, alpha), in parallel.
+
+    Points off the energy disk are not rejected: they get the outcome
+    ``invalid_state``, so the function can be used inside root finders.
+
+    Returns
+    -------
+    dict
+        Arrays ``r``, ``vy``, ``vx`` [m, m/s], ``outcome`` (int8), ``gait`` (int8
+        label), ``step_time`` [s], ``step_length`` [m], ``energy_error`` [J].
+    """
+    params = params or Params()
+    tol = tol or Tolerances()
+    code_gait = gait_code(gait)
+    rb, vb, ab = np.broadcast_arrays(
+        np.asarray(r, float), np.asarray(vy, float), np.asarray(alpha_deg, float)
+    )
+    shape = rb.shape
+    rr, vv = _as_1d("r", rb.ravel()), _as_1d("vy", vb.ravel())
+    aa = _alphas_rad(ab.ravel()) if ab.size else ab.ravel()
+    out = np.empty((rr.size, layout.N_OUT))
+    outcome = np.empty(rr.size, dtype=np.int64)
+    kernels.map_elementwise(
+        code_gait, rr, vv, aa, params.model_array(), tol.tol_array(), out, outcome
+    )
+    return {k: v.reshape(shape) for k, v in _unpack(out, outcome).items()}
+
+
+def sweep(
+    r: ArrayLike,
+    vy: ArrayLike,
+    alphas_deg: ArrayLike,
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+    families: Sequence[str] = ("R", "D"),
+    progress: bool | Callable[[int, int], None] = False,
+    chunk_points: int = 2048,
+) -> dict[str, NDArray]:
+    """One-step maps R_alpha and D_alpha for every point and angle, on both cores.
+
+    Parameters
+    ----------
+    r, vy : array_like (n_point,)
+        Section points [m, m/s].
+    alphas_deg : array_like (n_alpha,)
+        Angles of attack [degree].
+    families : sequence of {"R", "D"}
+        Which maps to compute.
+    progress : bool or callable
+        True draws a progress bar on stderr; a callable gets ``(done, total)``
+        point counts after each chunk.
+    chunk_points : int
+        Points per kernel call (the granularity of the progress report).
+
+    Returns
+    -------
+    dict
+        For each family F: ``F_r``, ``F_vy``, ``F_vx``, ``F_outcome`` (int8),
+        ``F_step_time``, ``F_step_length``, ``F_energy_error`` of shape
+        (n_alpha, n_point), plus ``D_gait`` (int8 label). Failed entries are NaN.
+    """
+    params = params or Params()
+    tol = tol or Tolerances()
+    rr, vv = _as_1d("r", r), _as_1d("vy", vy)
+    if rr.shape != vv.shape:
+        raise ValueError(f"r and vy must have the same length, got {rr.size} and {vv.size}")
+    alphas = _alphas_rad(alphas_deg)
+    fams = tuple(families)
+    for f in fams:
+        if f not in ("R", "D"):
+            raise ValueError(f"unknown map family {f!r}: expected 'R' or 'D'")
+    model, tolv = params.model_array(), tol.tol_array()
+    n_point, n_alpha = rr.size, alphas.size
+    report = _progress_reporter(progress, n_point * len(fams))
+    result: dict[str, NDArray] = {}
+    done = 0
+    for fam in fams:
+        out = np.empty((n_alpha, n_point, layout.N_OUT))
+        outcome = np.empty((n_alpha, n_point), dtype=np.int64)
+        kernel = kernels.sweep_running if fam == "R" else kernels.sweep_double_support
+        for start in range(0, n_point, chunk_points):
+            stop = min(start + chunk_points, n_point)
+            o = np.empty((n_alpha, stop - start, layout.N_OUT))
+            c = np.empty((n_alpha, stop - start), dtype=np.int64)
+            kernel(rr[start:stop], vv[start:stop], alphas, model, tolv, o, c)
+            out[:, start:stop] = o
+            outcome[:, start:stop] = c
+            done += stop - start
+            report(done)
+        fields = _unpack(out, outcome)
+        for key, value in fields.items():
+            if key == "gait" and fam == "R":
+                continue
+            result[f"{fam}_{key}"] = value
+    report(None)
+    return result
+
+
+def _progress_reporter(progress, total: int) -> Callable[[int | None], None]:
+    import sys
+
+    if callable(progress):
+        return lambda done: progress(done, total) if done is not None else None
+    if not progress:
+        return lambda done: None
+
+    def draw(done: int | None) -> None:
+        if done is None:
+            sys.stderr.write("\n")
+            return
+        width = 40
+        filled = int(width * done / max(total, 1))
+        sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} points")
+        sys.stderr.flush()
+
+    return draw
+
+
+def gait_view(maps: dict[str, NDArray], gait: str) -> dict[str, NDArray]:
+    """The one-step map of one gait from a :func:`sweep` result.
+
+    R is the running family; W and GR are the double-support family with the
+    other label turned into the outcome ``wrong_gait`` (and NaN images).
+    """
+    gait = check_gait(gait)
+    keys = ("r", "vy", "vx", "outcome", "step_time", "step_length", "energy_error")
+    if gait == "R":
+        return {k: np.asarray(maps[f"R_{k}"]) for k in keys}
+    label = np.asarray(maps["D_gait"])
+    outcome = np.asarray(maps["D_outcome"]).copy()
+    wrong = (outcome == SUCCESS) & (label != _GAIT_CODES[gait])
+    outcome[wrong] = WRONG_GAIT
+    view = {"outcome": outcome}
+    for k in keys:
+        if k != "outcome":
+            v = np.asarray(maps[f"D_{k}"], dtype=float).copy()
+            v[wrong] = np.nan
+            view[k] = v
+    return view
+
+
+def iterate(
+    gaits: str | Sequence[str],
+    r: float,
+    vy: float,
+    alphas_deg: Sequence[float],
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+) -> list[StepResult]:
+    """Steps from (r, vy) under a sequence of angles; stops after the first failure.
+
+    ``gaits`` is one gait for every step or a sequence as long as ``alphas_deg``.
+    """
+    alphas = list(alphas_deg)
+    labels = [gaits] * len(alphas) if isinstance(gaits, str) else list(gaits)
+    if len(labels) != len(alphas):
+        raise ValueError(f"got {len(labels)} gaits for {len(alphas)} angles")
+    params = params or Params()
+    results = []
+    for g, a in zip(labels, alphas, strict=True):
+        res = step(g, r, vy, a, params, tol)
+        results.append(res)
+        if not res.ok:
+            break
+        r, vy = res.r, res.vy
+    return results
+
+
+def constant_alpha_steps(
+    gait: str,
+    r: ArrayLike,
+    vy: ArrayLike,
+    alphas_deg: ArrayLike,
+    max_steps: int,
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+) -> NDArray[np.int16]:
+    """Consecutive successful steps of ``gait`` under each constant angle, by simulation.
+
+    Returns
+    -------
+    ndarray of int16, shape (n_alpha, n_point)
+        Steps before the first failure, capped at ``max_steps``.
+    """
+    params = params or Params()
+    tol = tol or Tolerances()
+    if int(max_steps) != max_steps or max_steps < 1:
+        raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
+    rr, vv = _as_1d("r", r), _as_1d("vy", vy)
+    alphas = _alphas_rad(alphas_deg)
+    steps = np.zeros((alphas.size, rr.size), dtype=np.int16)
+    kernels.constant_alpha_steps(
+        gait_code(gait),
+        rr,
+        vv,
+        alphas,
+        params.model_array(),
+        tol.tol_array(),
+        int(max_steps),
+        steps,
+    )
+    return steps
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Continuous path of the centre of mass through a sequence of steps.
+
+    Attributes
+    ----------
+    t, x, y, vx, vy : ndarray
+        Time [s], position [m] and velocity [m/s] of the body; x from the first
+        stance foot.
+    chart : ndarray of int8
+        0 flight, 1 single stance, 2 double stance (:data:`CHART_NAMES`).
+    energy : ndarray
+        Total energy along the path [J].
+    foot, back_foot : ndarray
+        x of the (front) stance foot and of the back foot in double stance [m]
+        (NaN where there is none).
+    steps : list of StepResult
+        The steps taken (the last one failed if the sequence did not complete).
+    section_index : ndarray of int
+        Sample index of every crossing of S, the start included.
+    """
+
+    t: NDArray
+    x: NDArray
+    y: NDArray
+    vx: NDArray
+    vy: NDArray
+    chart: NDArray
+    energy: NDArray
+    foot: NDArray
+    back_foot: NDArray
+    steps: list
+    section_index: NDArray
+
+    chart_names = CHART_NAMES
+
+
+def trajectory(
+    r: float,
+    vy: float,
+    alphas_deg: Sequence[float],
+    gaits: str | Sequence[str],
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+    dt: float = 0.002,
+) -> Trajectory:
+    """Sample the continuous motion of a sequence of steps from (r, vy) on S.
+
+    Samples are taken every ``dt`` [s] on the integrator's dense output, plus
+    every chart switch exactly. Stops after the first failed step (its samples
+    up to the failure are kept).
+    """
+    params = params or Params()
+    tol = tol or Tolerances()
+    dt = float(dt)
+    if not math.isfinite(dt) or dt <= 0.0:
+        raise ValueError(f"dt must be positive, got {dt!r}")
+    alphas = [check_alpha_deg(a) for a in alphas_deg]
+    labels = [gaits] * len(alphas) if isinstance(gaits, str) else list(gaits)
+    if len(labels) != len(alphas):
+        raise ValueError(f"got {len(labels)} gaits for {len(alphas)} angles")
+    codes = [gait_code(g) for g in labels]
+    params.check_point(r, vy)
+    model, tolv = params.model_array(), tol.tol_array()
+    chunks = []
+    section_index = [0]
+    steps: list[StepResult] = []
+    t0 = 0.0
+    foot = 0.0
+    total = 0
+    for code_gait, a in zip(codes, alphas, strict=True):
+        capacity = int(3.0 * tol.t_max / dt) + 16
+        rec = np.full((capacity, layout.N_SAMPLE), np.nan)
+        count = np.zeros(1, dtype=np.int64)
+        out = np.empty(layout.N_OUT)
+        code = kernels.gait_map(
+            code_gait,
+            float(r),
+            float(vy),
+            math.radians(a),
+            model,
+            tolv,
+            out,
+            rec,
+            count,
+            t0,
+            foot,
+            dt,
+        )
+        res = StepResult.from_buffer(code_gait, code, out)
+        steps.append(res)
+        rows = rec[: count[0]]
+        # the first sample of each step repeats the last one of the previous step
+        if chunks:
+            rows = rows[1:]
+        chunks.append(rows)
+        total += rows.shape[0]
+        if not res.ok:
+            break
+        section_index.append(total - 1)
+        t0 += res.step_time
+        foot += res.step_length
+        r, vy = res.r, res.vy
+    data = np.concatenate(chunks, axis=0) if chunks else np.empty((0, layout.N_SAMPLE))
+    return Trajectory(
+        t=data[:, layout.S_TIME],
+        x=data[:, layout.S_X],
+        y=data[:, layout.S_Y],
+        vx=data[:, layout.S_VX],
+        vy=data[:, layout.S_VY],
+        chart=data[:, layout.S_CHART].astype(np.int8),
+        energy=data[:, layout.S_ENERGY],
+        foot=data[:, layout.S_FOOT],
+        back_foot=data[:, layout.S_BACK_FOOT],
+        steps=steps,
+        section_index=np.asarray(section_index, dtype=np.int64),
+    )

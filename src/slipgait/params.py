@@ -1,0 +1,215 @@
+"""Model parameters, integrator tolerances and section coordinates.
+
+:class:`Params` holds the physical parameters of the bipedal SLIP (paper
+Table I) and the energy of the study; :class:`Tolerances` the integrator's
+settings. Both validate on construction and raise :class:`ValueError` with one
+line naming the bad value.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .core import layout
+
+__all__ = ["Params", "Tolerances", "GAITS", "check_gait", "check_alpha_deg"]
+
+#: Gaits the package knows, in the order of the datasets' ``gait`` dimension.
+GAITS = ("R", "W", "GR")
+
+
+def _positive_finite(name: str, value: float) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(v) or v <= 0.0:
+        raise ValueError(f"{name} must be positive and finite, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class Params:
+    """Physical parameters of the bipedal SLIP and the energy of the study.
+
+    Parameters
+    ----------
+    m : float
+        Body mass [kg].
+    k : float
+        Leg stiffness [N/m].
+    r0 : float
+        Rest length of the legs [m].
+    g : float
+        Gravitational acceleration [m/s^2].
+    energy : float
+        Total mechanical energy [J]; it must exceed :attr:`min_energy`, the
+        energy below which the section disk is empty (L^2 <= 0).
+
+    Examples
+    --------
+    >>> p = Params()
+    >>> round(p.L, 4)
+    0.0862
+    """
+
+    m: float = 80.0
+    k: float = 15000.0
+    r0: float = 1.0
+    g: float = 9.81
+    energy: float = 820.0
+
+    def __post_init__(self) -> None:
+        for name in ("m", "k", "r0", "g"):
+            object.__setattr__(self, name, _positive_finite(name, getattr(self, name)))
+        try:
+            e = float(self.energy)
+        except (TypeError, ValueError):
+            raise ValueError(f"energy must be a number, got {self.energy!r}") from None
+        if not math.isfinite(e):
+            raise ValueError(f"energy must be finite, got {self.energy!r}")
+        object.__setattr__(self, "energy", e)
+        if e <= self.min_energy:
+            raise ValueError(
+                f"energy {e:g} J is too low: the section disk exists only above "
+                f"{self.min_energy:.6g} J for these parameters"
+            )
+
+    @property
+    def min_energy(self) -> float:
+        """Energy [J] at which the section disk shrinks to a point (L = 0)."""
+        return self.m * self.g * (self.r0 - self.m * self.g / (2.0 * self.k))
+
+    @property
+    def L(self) -> float:  # noqa: N802 - the paper's symbol
+        """Radius of the section disk in hat coordinates [m] (paper eq. 11)."""
+        return math.sqrt(2.0 / self.k * (self.energy - self.min_energy))
+
+    @property
+    def omega(self) -> float:
+        """Natural frequency of the leg sqrt(k/m) [rad/s] (paper eq. 12)."""
+        return math.sqrt(self.k / self.m)
+
+    @property
+    def r_offset(self) -> float:
+        """Static leg length under the body's weight r0 - m g / k [m]: r_hat = r - r_offset."""
+        return self.r0 - self.m * self.g / self.k
+
+    def to_hat(self, r: ArrayLike, vy: ArrayLike) -> tuple[NDArray, NDArray]:
+        """Section point (r [m], vy [m/s]) in hat coordinates (r_hat [m], vy_hat [m])."""
+        return np.asarray(r, float) - self.r_offset, np.asarray(vy, float) / self.omega
+
+    def from_hat(self, r_hat: ArrayLike, vy_hat: ArrayLike) -> tuple[NDArray, NDArray]:
+        """Hat coordinates (r_hat [m], vy_hat [m]) back to (r [m], vy [m/s])."""
+        return np.asarray(r_hat, float) + self.r_offset, np.asarray(vy_hat, float) * self.omega
+
+    def vx_on_section(self, r: ArrayLike, vy: ArrayLike) -> NDArray:
+        """Forward speed vx [m/s] on S from the energy; NaN off the disk."""
+        r_hat, vy_hat = self.to_hat(r, vy)
+        q = self.L**2 - r_hat**2 - vy_hat**2
+        with np.errstate(invalid="ignore"):
+            return np.where(q >= 0.0, self.omega * np.sqrt(np.maximum(q, 0.0)), np.nan)
+
+    def on_disk(self, r: ArrayLike, vy: ArrayLike) -> NDArray:
+        """Whether (r [m], vy [m/s]) lies on the closed energy disk."""
+        r_hat, vy_hat = self.to_hat(r, vy)
+        return r_hat**2 + vy_hat**2 <= self.L**2 * (1.0 + 1e-12)
+
+    def check_point(self, r: float, vy: float) -> None:
+        """Raise ValueError unless (r, vy) is a finite point of the energy disk."""
+        for name, v in (("r", r), ("vy", vy)):
+            if not math.isfinite(float(v)):
+                raise ValueError(f"{name} must be finite, got {v!r}")
+        if not bool(self.on_disk(r, vy)):
+            r_lo, r_hi = self.r_offset - self.L, self.r_offset + self.L
+            raise ValueError(
+                f"point (r={r:g} m, vy={vy:g} m/s) is outside the energy disk at "
+                f"E={self.energy:g} J (r in [{r_lo:.4f}, {r_hi:.4f}] m, "
+                f"|vy| <= {self.omega * self.L:.4f} m/s)"
+            )
+
+    def model_array(self) -> NDArray[np.float64]:
+        """Parameters as the kernels' ``model`` vector (:mod:`slipgait.core.layout`)."""
+        a = np.empty(layout.N_MODEL)
+        a[layout.M_MASS] = self.m
+        a[layout.M_STIFFNESS] = self.k
+        a[layout.M_REST_LENGTH] = self.r0
+        a[layout.M_GRAVITY] = self.g
+        a[layout.M_ENERGY] = self.energy
+        return a
+
+    def as_dict(self) -> dict[str, float]:
+        """Parameters as a plain dict (for dataset attributes and JSON)."""
+        return asdict(self)
+
+    def with_energy(self, energy: float) -> Params:
+        """The same parameters at another energy [J]."""
+        return Params(self.m, self.k, self.r0, self.g, energy)
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Integrator settings.
+
+    Parameters
+    ----------
+    rtol, atol : float
+        Relative and absolute local error tolerances of the Dormand-Prince 8(5,3)
+        integrator. The defaults reproduce a tight-tolerance reference to
+        better than 1e-8 in r and vy on the section.
+    t_max : float
+        Time limit of any one chart [s]; beyond it the step fails with
+        ``time_limit``.
+    max_steps : int
+        Integrator steps allowed in one chart.
+    """
+
+    rtol: float = 1e-10
+    atol: float = 1e-12
+    t_max: float = 5.0
+    max_steps: int = 100_000
+
+    def __post_init__(self) -> None:
+        for name in ("rtol", "atol", "t_max"):
+            object.__setattr__(self, name, _positive_finite(name, getattr(self, name)))
+        if self.rtol >= 1.0:
+            raise ValueError(f"rtol must be below 1, got {self.rtol!r}")
+        steps = _positive_finite("max_steps", self.max_steps)
+        if steps != int(steps):
+            raise ValueError(f"max_steps must be an integer, got {self.max_steps!r}")
+        object.__setattr__(self, "max_steps", int(steps))
+
+    def tol_array(self) -> NDArray[np.float64]:
+        """Tolerances as the kernels' ``tol`` vector."""
+        a = np.empty(layout.N_TOL)
+        a[layout.T_RTOL] = self.rtol
+        a[layout.T_ATOL] = self.atol
+        a[layout.T_MAX_CHART_TIME] = self.t_max
+        a[layout.T_MAX_STEPS] = self.max_steps
+        return a
+
+    def as_dict(self) -> dict[str, float]:
+        """Tolerances as a plain dict (for dataset attributes and JSON)."""
+        return asdict(self)
+
+
+def check_gait(gait: str) -> str:
+    """Return ``gait`` if it is one of R, W, GR, else raise ValueError."""
+    if not isinstance(gait, str) or gait.upper() not in GAITS:
+        raise ValueError(f"unknown gait {gait!r}: expected one of R, W, GR")
+    return gait.upper()
+
+
+def check_alpha_deg(alpha: float, name: str = "alpha") -> float:
+    """Return the angle of attack [degree] if it lies in (0, 90], else raise ValueError."""
+    try:
+        a = float(alpha)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number of degrees, got {alpha!r}") from None
+    if not math.isfinite(a) or a <= 0.0 or a > 90.0:
+        raise ValueError(f"{name} must lie in (0, 90] degrees, got {alpha!r}")
+    return a

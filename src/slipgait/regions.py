@@ -204,10 +204,10 @@ def _select_brackets_kernel(alphas, success, vy_img, tol):
             for j in range(r0, r1 + 1):
                 v = vy_img[j, p]
                 cands = 0
-                if abs(v) < tol:
-                    cands = 1
-                elif j < r1 and (v > 0.0) != (vy_img[j + 1, p] > 0.0):
+                if j < r1 and (v > 0.0) != (vy_img[j + 1, p] > 0.0):
                     cands = 2
+                elif abs(v) < tol:
+                    cands = 1
                 if cands == 0:
                     continue
                 if cands == 1:

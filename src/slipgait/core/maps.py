@@ -67,7 +67,7 @@ from .outcomes import (
     TIME_LIMIT,
     WRONG_GAIT,
 )
-from .rk import EVENT, integrate_chart
+from .rk import EVENT, SEGMENT_SIZE, dense_eval, integrate_chart, load_segment, locate_event
 from .rk import TIME_LIMIT as RK_TIME_LIMIT
 
 HALF_PI = 0.5 * np.pi
@@ -241,8 +241,16 @@ def running_liftoff(u_start, p, tol, u_liftoff, scratch, sample_dt):
     active[single_stance.LIFTOFF] = True
     active[single_stance.GROUND] = True
     active[single_stance.BACKWARDS] = True
-    status, event, t, n = integrate_chart(
-        CHART_SINGLE_STANCE, u_start, p, active, tol, u_liftoff, scratch, sample_dt
+    status, event, t, n, _ = integrate_chart(
+        CHART_SINGLE_STANCE,
+        u_start,
+        p,
+        active,
+        tol,
+        u_liftoff,
+        scratch,
+        sample_dt,
+        np.empty((0, SEGMENT_SIZE)),
     )
     if status != EVENT:
         return integration_outcome(status), t, n
@@ -304,8 +312,16 @@ def running_after_liftoff(
     active[single_stance.BACKWARDS] = True
     scratch = np.empty((rec.shape[0], 5))
     u_end = np.empty(4)
-    status, event, t, n = integrate_chart(
-        CHART_SINGLE_STANCE, u, p, active, tol, u_end, scratch, sample_dt
+    status, event, t, n, _ = integrate_chart(
+        CHART_SINGLE_STANCE,
+        u,
+        p,
+        active,
+        tol,
+        u_end,
+        scratch,
+        sample_dt,
+        np.empty((0, SEGMENT_SIZE)),
     )
     if sampling:
         emit_stance_samples(
@@ -368,7 +384,6 @@ def double_support_map(r, vy, alpha, model, tol, out, rec, count, t0, foot0, sam
         return fail(out, outcome, GAIT_NONE)
     sampling = rec.shape[0] > 0
     scratch = np.empty((rec.shape[0], 5))
-    r0 = p[P_REST_LENGTH]
 
     # single stance until the swing foot touches down
     active = np.zeros(single_stance.N_GUARDS, dtype=np.bool_)
@@ -377,8 +392,16 @@ def double_support_map(r, vy, alpha, model, tol, out, rec, count, t0, foot0, sam
     active[single_stance.BACKWARDS] = True
     active[single_stance.SWING_TOUCHDOWN] = True
     u_td = np.empty(4)
-    status, event, t1, n = integrate_chart(
-        CHART_SINGLE_STANCE, u, p, active, tol, u_td, scratch, sample_dt
+    status, event, t1, n, _ = integrate_chart(
+        CHART_SINGLE_STANCE,
+        u,
+        p,
+        active,
+        tol,
+        u_td,
+        scratch,
+        sample_dt,
+        np.empty((0, SEGMENT_SIZE)),
     )
     if sampling:
         emit_stance_samples(scratch, n, CHART_SINGLE_STANCE, p, t0, foot0, np.nan, rec, count)
@@ -390,6 +413,21 @@ def double_support_map(r, vy, alpha, model, tol, out, rec, count, t0, foot0, sam
         return fail(out, FELL, GAIT_NONE)
     if event == single_stance.BACKWARDS:
         return fail(out, MOVED_BACKWARDS, GAIT_NONE)
+    return double_support_after_touchdown(
+        u_td, t1, model, p, tol, out, rec, count, t0, foot0, sample_dt
+    )
+
+
+@njit(cache=True)
+def double_support_after_touchdown(u_td, t1, model, p, tol, out, rec, count, t0, foot0, sample_dt):
+    """Double stance and the final single stance of D, from the swing foot's touchdown.
+
+    ``u_td`` is the old stance leg's state at touchdown, reached at time ``t1``
+    [s] after S; writes ``out`` and returns the outcome.
+    """
+    sampling = rec.shape[0] > 0
+    scratch = np.empty((rec.shape[0], 5))
+    r0 = p[P_REST_LENGTH]
     gait = GAIT_W if u_td[2] < 0.0 else GAIT_GR
 
     # double stance about the new front foot
@@ -402,8 +440,16 @@ def double_support_map(r, vy, alpha, model, tol, out, rec, count, t0, foot0, sam
     touchdown_state(xy[2], xy[3], p, u2)
     active2 = np.ones(double_stance.N_GUARDS, dtype=np.bool_)
     u_lo = np.empty(4)
-    status, event, t2, n = integrate_chart(
-        CHART_DOUBLE_STANCE, u2, p, active2, tol, u_lo, scratch, sample_dt
+    status, event, t2, n, _ = integrate_chart(
+        CHART_DOUBLE_STANCE,
+        u2,
+        p,
+        active2,
+        tol,
+        u_lo,
+        scratch,
+        sample_dt,
+        np.empty((0, SEGMENT_SIZE)),
     )
     if sampling:
         emit_stance_samples(
@@ -427,8 +473,16 @@ def double_support_map(r, vy, alpha, model, tol, out, rec, count, t0, foot0, sam
     active3[single_stance.GROUND] = True
     active3[single_stance.BACKWARDS] = True
     u_end = np.empty(4)
-    status, event, t3, n = integrate_chart(
-        CHART_SINGLE_STANCE, u_lo, p, active3, tol, u_end, scratch, sample_dt
+    status, event, t3, n, _ = integrate_chart(
+        CHART_SINGLE_STANCE,
+        u_lo,
+        p,
+        active3,
+        tol,
+        u_end,
+        scratch,
+        sample_dt,
+        np.empty((0, SEGMENT_SIZE)),
     )
     if sampling:
         emit_stance_samples(
@@ -506,17 +560,123 @@ def sweep_running(r, vy, alphas, model, tol, out, outcome):
             )
 
 
+#: Steps of the first stance kept for the angle sweep; a point needing more falls back.
+MAX_SEGMENTS = 4096
+
+
+@njit(cache=True)
+def first_stance_segments(u, p, tol, segments, u_end):
+    """Single stance from S until lift-off or failure, keeping every step's dense output.
+
+    The swing foot is not looked at: its touchdown, which depends on alpha, is
+    searched afterwards in the recorded steps by :func:`find_swing_touchdown`.
+    Returns (outcome if no touchdown happens, end time [s], recorded steps).
+    """
+    active = np.zeros(single_stance.N_GUARDS, dtype=np.bool_)
+    active[single_stance.LIFTOFF] = True
+    active[single_stance.GROUND] = True
+    active[single_stance.BACKWARDS] = True
+    status, event, t_end, _, n_seg = integrate_chart(
+        CHART_SINGLE_STANCE, u, p, active, tol, u_end, np.empty((0, 5)), 0.0, segments
+    )
+    if status != EVENT:
+        return integration_outcome(status), t_end, n_seg
+    if event == single_stance.GROUND:
+        return FELL, t_end, n_seg
+    if event == single_stance.BACKWARDS:
+        return MOVED_BACKWARDS, t_end, n_seg
+    return LIFTOFF_BEFORE_TOUCHDOWN, t_end, n_seg
+
+
+@njit(cache=True)
+def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td):
+    """First downward crossing of the touchdown height, ahead of the body, in recorded steps.
+
+    The same test and root finder as the integrator's event location, applied to
+    the stored dense output; returns (found, time of touchdown [s]).
+    """
+    height = p[P_REST_LENGTH] * p[P_SIN_ALPHA]
+    y_old = np.empty(4)
+    F = np.empty((7, 4))
+    ytmp = np.empty(4)
+    gtmp = np.empty(single_stance.N_GUARDS)
+    for k in range(n_seg):
+        t_old, h = load_segment(segments[k], y_old, F)
+        g_lo = y_old[0] * np.sin(y_old[1]) - height
+        if k + 1 < n_seg:
+            r_hi = segments[k + 1, 2]
+            th_hi = segments[k + 1, 3]
+            frac_hi = 1.0
+        else:
+            r_hi = u_end[0]
+            th_hi = u_end[1]
+            frac_hi = min(max((t_end - t_old) / h, 0.0), 1.0)
+        g_hi = r_hi * np.sin(th_hi) - height
+        if not (g_lo > 0.0 and g_hi <= 0.0):
+            continue
+        xtol = 1e-15 / h if h > 0.0 else 1e-15
+        frac = locate_event(
+            CHART_SINGLE_STANCE,
+            single_stance.SWING_TOUCHDOWN,
+            0.0,
+            frac_hi,
+            g_lo,
+            g_hi,
+            y_old,
+            F,
+            p,
+            ytmp,
+            gtmp,
+            xtol,
+        )
+        dense_eval(frac, y_old, F, u_td)
+        if u_td[1] > HALF_PI:
+            return True, t_old + frac * h
+    return False, np.nan
+
+
 @njit(parallel=True, cache=True)
 def sweep_double_support(r, vy, alphas, model, tol, out, outcome):
-    """D_alpha for every point and angle: ``out`` (n_alpha, n_point, N_OUT)."""
+    """D_alpha for every point and angle: ``out`` (n_alpha, n_point, N_OUT).
+
+    The first stance does not depend on alpha until the swing foot lands, so it
+    is integrated once per point with its dense output kept; each angle then
+    only searches its touchdown in the stored steps and integrates the rest.
+    """
     n_point = r.shape[0]
     n_alpha = alphas.shape[0]
     for j in prange(n_point):
         rec = np.empty((0, N_SAMPLE))
         count = np.zeros(1, dtype=np.int64)
+        segments = np.empty((MAX_SEGMENTS, SEGMENT_SIZE))
+        p = np.empty(N_CHART)
+        chart_parameters(model, alphas[0], p)
+        u = np.empty(4)
+        u_end = np.empty(4)
+        u_td = np.empty(4)
+        first = section_state(r[j], vy[j], model, u)
+        no_touchdown = first
+        t_end = 0.0
+        n_seg = 0
+        if first == SUCCESS:
+            no_touchdown, t_end, n_seg = first_stance_segments(u, p, tol, segments, u_end)
+        fallback = n_seg >= MAX_SEGMENTS
         for i in range(n_alpha):
-            outcome[i, j] = double_support_map(
-                r[j], vy[j], alphas[i], model, tol, out[i, j], rec, count, 0.0, 0.0, 0.0
+            if first != SUCCESS:
+                outcome[i, j] = fail(out[i, j], first, GAIT_NONE)
+                continue
+            if fallback:
+                outcome[i, j] = double_support_map(
+                    r[j], vy[j], alphas[i], model, tol, out[i, j], rec, count, 0.0, 0.0, 0.0
+                )
+                continue
+            chart_parameters(model, alphas[i], p)
+            found, t_td = find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td)
+            if not found:
+                outcome[i, j] = fail(out[i, j], no_touchdown, GAIT_NONE)
+                continue
+            outcome[i, j] = double_support_after_touchdown(
+                u_td, t_td, model, p, tol, out[i, j], rec, count, 0.0, 0.0, 0.0
             )
 
 

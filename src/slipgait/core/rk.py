@@ -166,6 +166,33 @@ def dense_eval(theta, y_old, F, out):
         out[i] = y_old[i] + acc
 
 
+#: Row layout of a recorded step: t_old, h, y_old (4), F (7 x 4).
+SEGMENT_SIZE = 2 + N_STATE + N_DENSE * N_STATE
+
+
+@njit(cache=True)
+def store_segment(row, t_old, h, y_old, F):
+    """Write one accepted step's dense output into a segment row."""
+    row[0] = t_old
+    row[1] = h
+    for i in range(N_STATE):
+        row[2 + i] = y_old[i]
+    for q in range(N_DENSE):
+        for i in range(N_STATE):
+            row[2 + N_STATE + q * N_STATE + i] = F[q, i]
+
+
+@njit(cache=True)
+def load_segment(row, y_old, F):
+    """Read a segment row back; returns (t_old, h)."""
+    for i in range(N_STATE):
+        y_old[i] = row[2 + i]
+    for q in range(N_DENSE):
+        for i in range(N_STATE):
+            F[q, i] = row[2 + N_STATE + q * N_STATE + i]
+    return row[0], row[1]
+
+
 @njit(cache=True)
 def guard_on_dense(chart, index, theta, y_old, F, p, ytmp, gtmp):
     dense_eval(theta, y_old, F, ytmp)
@@ -174,19 +201,19 @@ def guard_on_dense(chart, index, theta, y_old, F, p, ytmp, gtmp):
 
 
 @njit(cache=True)
-def locate_event(chart, index, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol):
+def locate_event(chart, index, lo, hi, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol):
     """Brent's method for the zero of guard ``index`` on the dense output.
 
-    ``g_lo`` and ``g_hi`` are the guard values at the ends of the step, of
-    opposite signs (or ``g_hi == 0``). Returns the step fraction in [0, 1] of
-    the crossing, accurate to ``xtol``.
+    ``g_lo`` and ``g_hi`` are the guard values at the step fractions ``lo`` and
+    ``hi``, of opposite signs (or ``g_hi == 0``). Returns the step fraction in
+    [lo, hi] of the crossing, accurate to ``xtol``.
     """
-    a = 0.0
-    b = 1.0
+    a = lo
+    b = hi
     fa = g_lo
     fb = g_hi
     if fb == 0.0:
-        return 1.0
+        return hi
     c = a
     fc = fa
     d = b - a
@@ -240,11 +267,11 @@ def locate_event(chart, index, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol):
         else:
             b -= tol
         fb = guard_on_dense(chart, index, b, y_old, F, p, ytmp, gtmp)
-    return min(max(b, 0.0), 1.0)
+    return min(max(b, lo), hi)
 
 
 @njit(cache=True)
-def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
+def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt, segments):
     """Integrate ``chart`` from ``u0`` until the earliest active guard fires.
 
     Parameters
@@ -267,6 +294,11 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
         zero-row array for none. Rows beyond the buffer are dropped.
     sample_dt : float
         Sampling interval [s].
+    segments : ndarray (n, SEGMENT_SIZE)
+        Buffer for the dense output of every accepted step (see
+        :func:`store_segment`), so that other guards can be searched later
+        without integrating again; zero rows for none. When it is full, the
+        integration stops with ``TOO_MANY_STEPS``.
 
     Returns
     -------
@@ -278,6 +310,8 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
         Chart time at the end [s].
     n_samples : int
         Number of sample rows written.
+    n_segments : int
+        Number of segment rows written.
     """
     n = N_STATE
     rtol = tol[T_RTOL]
@@ -305,6 +339,8 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
     chart_guards(chart, y, p, g_old)
     chart_rhs(chart, y, p, K[0])
 
+    recording = segments.shape[0] > 0
+    n_segments = 0
     sampling = samples.shape[0] > 0 and sample_dt > 0.0
     n_samples = 0
     t_next_sample = 0.0
@@ -323,12 +359,12 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
         if n_steps >= max_steps:
             for i in range(n):
                 out_u[i] = y[i]
-            return TOO_MANY_STEPS, -1, t, n_samples
+            return TOO_MANY_STEPS, -1, t, n_samples, n_segments
         h_min = 10.0 * 2.2e-16 * max(abs(t), 1e-3)
         if h < h_min:
             for i in range(n):
                 out_u[i] = y[i]
-            return STEP_UNDERFLOW, -1, t, n_samples
+            return STEP_UNDERFLOW, -1, t, n_samples, n_segments
         if t + h > t_max:
             h = t_max - t
         # one Runge-Kutta step: stages 1..11, solution, and f at the new point (FSAL)
@@ -394,13 +430,25 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
                 dense_coefficients(chart, t, h, y, y_new, f_new, K, p, F, ytmp)
                 have_dense = True
             xtol = 1e-15 / h if h > 0.0 else 1e-15
-            theta = locate_event(chart, gi, g_old[gi], g_new[gi], y, F, p, ytmp, gtmp, xtol)
+            theta = locate_event(
+                chart, gi, 0.0, 1.0, g_old[gi], g_new[gi], y, F, p, ytmp, gtmp, xtol
+            )
             dense_eval(theta, y, F, ytmp)
             if not chart_event_allowed(chart, gi, ytmp, p):
                 continue
             if theta < best_theta:
                 best_theta = theta
                 best = gi
+        if recording:
+            if n_segments >= segments.shape[0]:
+                for i in range(n):
+                    out_u[i] = y[i]
+                return TOO_MANY_STEPS, -1, t, n_samples, n_segments
+            if not have_dense:
+                dense_coefficients(chart, t, h, y, y_new, f_new, K, p, F, ytmp)
+                have_dense = True
+            store_segment(segments[n_segments], t, h, y, F)
+            n_segments += 1
         t_stop = t_new
         if best >= 0:
             t_stop = t + best_theta * h
@@ -422,7 +470,7 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
                 for i in range(n):
                     samples[n_samples, 1 + i] = out_u[i]
                 n_samples += 1
-            return EVENT, best, t_stop, n_samples
+            return EVENT, best, t_stop, n_samples, n_segments
         for i in range(n):
             y[i] = y_new[i]
             K[0, i] = f_new[i]
@@ -432,7 +480,7 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt):
         if t >= t_max:
             for i in range(n):
                 out_u[i] = y[i]
-            return TIME_LIMIT, -1, t, n_samples
+            return TIME_LIMIT, -1, t, n_samples, n_segments
         if error_norm == 0.0:
             factor = MAX_FACTOR
         else:

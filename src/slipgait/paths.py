@@ -1,0 +1,194 @@
+"""Layout of the results folder: one ``E{energy}`` folder per energy.
+
+Every file name the workflow writes and the notebooks read is defined here, so
+that the Snakefile, the analyses and the book agree on where things are::
+
+    {results_dir}/E820/mesh.nc
+    {results_dir}/E820/chunks/maps_000.nc ...
+    {results_dir}/E820/maps.nc
+    {results_dir}/E820/regions.nc
+    {results_dir}/E820/figures/finite_stability.png ...
+    {results_dir}/E820/claims.json
+    {results_dir}/E820/logs/*.log
+
+Energies are written without a trailing ``.0`` (820 J -> ``E820``, 820.5 J ->
+``E820.5``) and the text always reads back to the same float.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+__all__ = [
+    "CHUNKS_DIR",
+    "CLAIMS",
+    "ENERGY_PATTERN",
+    "FIGURES_DIR",
+    "LOGS_DIR",
+    "MAPS",
+    "MESH",
+    "REGIONS",
+    "REGION_FIGURES",
+    "chunk_name",
+    "energy_dir",
+    "energy_tag",
+    "format_energy",
+    "parse_energy_tag",
+    "result_path",
+]
+
+#: File names inside one energy folder.
+MESH = "mesh.nc"
+MAPS = "maps.nc"
+REGIONS = "regions.nc"
+CLAIMS = "claims.json"
+CHUNKS_DIR = "chunks"
+FIGURES_DIR = "figures"
+LOGS_DIR = "logs"
+
+#: The figures :func:`slipgait.figures.plot_regions` writes into ``figures/``.
+REGION_FIGURES = (
+    "finite_stability.png",
+    "viability.png",
+    "one_step_to_stable.png",
+    "transitions.png",
+)
+
+#: Regular expression of a formatted energy (the text after ``E``).
+ENERGY_PATTERN = r"[0-9]+(\.[0-9]+)?"
+
+_ENERGY_RE = re.compile(ENERGY_PATTERN)
+
+
+def format_energy(energy: float) -> str:
+    """Format an energy for a folder name.
+
+    Parameters
+    ----------
+    energy : float
+        Total energy [J]; finite and positive.
+
+    Returns
+    -------
+    str
+        The shortest decimal text that reads back to the same float, without a
+        trailing ``.0``: ``820.0 -> "820"``, ``820.5 -> "820.5"``.
+
+    Raises
+    ------
+    ValueError
+        If the energy is not finite and positive, or needs an exponent to be written.
+    """
+    value = float(energy)
+    if not math.isfinite(value) or value <= 0.0:
+        raise ValueError(f"energy must be finite and positive, got {energy!r}")
+    text = repr(value)
+    if text.endswith(".0"):
+        text = text[:-2]
+    if _ENERGY_RE.fullmatch(text) is None:
+        raise ValueError(f"energy {energy!r} cannot be written as a plain decimal folder name")
+    return text
+
+
+def energy_tag(energy: float) -> str:
+    """Name of the folder of one energy.
+
+    Parameters
+    ----------
+    energy : float
+        Total energy [J].
+
+    Returns
+    -------
+    str
+        ``"E"`` followed by :func:`format_energy`, e.g. ``"E820"``.
+    """
+    return f"E{format_energy(energy)}"
+
+
+def parse_energy_tag(tag: str) -> float:
+    """Energy of a folder name written by :func:`energy_tag`.
+
+    Parameters
+    ----------
+    tag : str
+        Folder name such as ``"E820"`` or ``"E820.5"`` (a leading path is allowed).
+
+    Returns
+    -------
+    float
+        The energy [J].
+
+    Raises
+    ------
+    ValueError
+        If the name is not ``E`` followed by a plain decimal number.
+    """
+    name = Path(tag).name
+    if not name.startswith("E") or _ENERGY_RE.fullmatch(name[1:]) is None:
+        raise ValueError(f"not an energy folder name: {tag!r} (expected e.g. 'E820' or 'E820.5')")
+    return float(name[1:])
+
+
+def energy_dir(results_dir: str | Path, energy: float) -> Path:
+    """Folder holding every result of one energy.
+
+    Parameters
+    ----------
+    results_dir : str or Path
+        Root of the results (the workflow's ``results_dir`` config key).
+    energy : float
+        Total energy [J].
+
+    Returns
+    -------
+    Path
+        ``results_dir / energy_tag(energy)``.
+    """
+    return Path(results_dir) / energy_tag(energy)
+
+
+def result_path(results_dir: str | Path, energy: float, name: str) -> Path:
+    """Path of one result file of one energy.
+
+    Parameters
+    ----------
+    results_dir : str or Path
+        Root of the results.
+    energy : float
+        Total energy [J].
+    name : str
+        File name relative to the energy folder, e.g. :data:`MAPS` or
+        ``"figures/viability.png"``.
+
+    Returns
+    -------
+    Path
+        ``energy_dir(results_dir, energy) / name``.
+    """
+    return energy_dir(results_dir, energy) / name
+
+
+def chunk_name(index: int) -> str:
+    """File name of one sweep chunk inside :data:`CHUNKS_DIR`.
+
+    Parameters
+    ----------
+    index : int
+        Chunk index, 0-based, below 1000.
+
+    Returns
+    -------
+    str
+        ``"maps_007.nc"`` for index 7.
+
+    Raises
+    ------
+    ValueError
+        If the index is negative or above 999.
+    """
+    if not 0 <= int(index) <= 999:
+        raise ValueError(f"chunk index must be in 0..999, got {index!r}")
+    return f"maps_{int(index):03d}.nc"

@@ -1,0 +1,275 @@
+"""CF attributes of every variable of every dataset of the package.
+
+This module is the one place that says what a variable means: its ``units``
+(UDUNITS spelling; ``"1"`` for dimensionless numbers), ``long_name`` and, for
+integer codes, ``flag_values`` / ``flag_meanings``. Datasets get their attributes
+from :func:`apply_cf_attrs`, which refuses a variable that has no entry here, so
+a new variable cannot reach a file without being described.
+
+Datasets (see :data:`DATASET_VARIABLES`):
+
+``mesh``
+    dims ``point``, ``triangle``, ``corner``; coordinates ``r_hat``, ``vy_hat``,
+    ``r``, ``vy`` on ``point``; ``triangles`` (triangle, corner).
+``maps``
+    dims ``alpha``, ``point``; the one-step maps R_alpha and D_alpha (W or GR) of
+    every mesh vertex for every angle of attack.
+``regions``
+    dims ``gait`` (R, W, GR), ``pair`` (R->GR, GR->W, W->GR, W->R), ``point``:
+    finite stability, viability, one step to the stable set, transitions.
+``fixed_points``
+    dims ``gait``, ``alpha``, ``eig`` (2): fixed points of the one-step maps and
+    their eigenvalues.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from slipgait.core.outcomes import GAIT_NAMES, OUTCOME_DESCRIPTIONS, OUTCOME_NAMES
+
+__all__ = [
+    "DATASET_VARIABLES",
+    "GAIT_DIM",
+    "PAIR_DIM",
+    "VARIABLE_ATTRS",
+    "apply_cf_attrs",
+    "cf_attrs",
+]
+
+#: Values of the ``gait`` dimension of the regions and fixed-points datasets.
+GAIT_DIM = ("R", "W", "GR")
+
+#: Values of the ``pair`` dimension of the regions dataset (start gait -> target gait).
+PAIR_DIM = ("R->GR", "GR->W", "W->GR", "W->R")
+
+
+def _outcome(family: str) -> dict[str, Any]:
+    return {
+        "long_name": f"outcome code of the {family} step",
+        "flag_values": list(range(len(OUTCOME_NAMES))),
+        "flag_meanings": " ".join(OUTCOME_NAMES),
+        "comment": "; ".join(
+            f"{code} {name}: {text}"
+            for code, (name, text) in enumerate(
+                zip(OUTCOME_NAMES, OUTCOME_DESCRIPTIONS, strict=True)
+            )
+        ),
+    }
+
+
+def _map_family(prefix: str, family: str) -> dict[str, dict[str, Any]]:
+    return {
+        f"{prefix}_r": {
+            "units": "m",
+            "long_name": f"leg length r on the section S after one {family} step",
+        },
+        f"{prefix}_vy": {
+            "units": "m s-1",
+            "long_name": f"vertical velocity vy on the section S after one {family} step",
+        },
+        f"{prefix}_vx": {
+            "units": "m s-1",
+            "long_name": f"horizontal velocity vx on the section S after one {family} step",
+        },
+        f"{prefix}_outcome": _outcome(family),
+        f"{prefix}_step_time": {
+            "units": "s",
+            "long_name": f"duration of the {family} step from S to S",
+        },
+        f"{prefix}_step_length": {
+            "units": "m",
+            "long_name": f"horizontal distance travelled by the body in the {family} step, S to S",
+        },
+        f"{prefix}_energy_error": {
+            "units": "J",
+            "long_name": f"energy error |E_after - E| of the {family} step",
+        },
+    }
+
+
+_COORDS: dict[str, dict[str, Any]] = {
+    "alpha": {
+        "units": "degree",
+        "long_name": "angle of attack (angle of the landing leg from the horizontal)",
+    },
+    "r": {"units": "m", "long_name": "leg length r on the section S"},
+    "vy": {"units": "m s-1", "long_name": "vertical velocity vy on the section S"},
+    "r_hat": {"units": "m", "long_name": "hat coordinate r_hat = r - (r0 - m g / k)"},
+    "vy_hat": {"units": "m", "long_name": "hat coordinate vy_hat = vy / omega"},
+    "gait": {"long_name": "gait (R running, W walking, GR grounded running)"},
+    "pair": {"long_name": "gait transition, start gait -> target gait"},
+    "eig": {"units": "1", "long_name": "index of the eigenvalue of the linearised map"},
+}
+
+_MESH: dict[str, dict[str, Any]] = {
+    "triangles": {
+        "units": "1",
+        "long_name": "vertex indices of the mesh triangles, counter-clockwise in (r_hat, vy_hat)",
+    },
+}
+
+_MAPS: dict[str, dict[str, Any]] = {
+    **_map_family("R", "running (R_alpha)"),
+    **_map_family("D", "double-support (D_alpha, W or GR)"),
+    "D_gait": {
+        "long_name": "gait label of the double-support step (W: rdot < 0 at touchdown, "
+        "GR: rdot > 0)",
+        "flag_values": list(range(len(GAIT_NAMES))),
+        "flag_meanings": " ".join(GAIT_NAMES),
+    },
+}
+
+_REGIONS: dict[str, dict[str, Any]] = {
+    "steps": {
+        "units": "1",
+        "long_name": "number of consecutive successful steps under a constant angle of attack, "
+        "best over alpha, capped at max_steps (finite stability E_n)",
+    },
+    "steps_interp": {
+        "units": "1",
+        "long_name": "number of consecutive successful steps under a constant angle of attack, "
+        "best over alpha, by linear interpolation of the one-step maps in the mesh triangles",
+    },
+    "viability": {
+        "units": "degree",
+        "long_name": "length of the longest contiguous interval of alpha with a successful step "
+        "(viability V)",
+    },
+    "viability_alpha_min": {
+        "units": "degree",
+        "long_name": "lower end of the longest contiguous interval of alpha with a successful step",
+    },
+    "viability_alpha_max": {
+        "units": "degree",
+        "long_name": "upper end of the longest contiguous interval of alpha with a successful step",
+    },
+    "alpha_to_stable": {
+        "units": "degree",
+        "long_name": "angle of attack that maps the point in one step into the stable set "
+        "|vy| < 1e-3 m s-1",
+    },
+    "vy_after_stable_step": {
+        "units": "m s-1",
+        "long_name": "vertical velocity on S after the step into the stable set",
+    },
+    "transition_alpha": {
+        "units": "degree",
+        "long_name": "angle of attack of a step of the target gait from E_n of the start gait "
+        "into V(2 degree) of the target gait",
+    },
+}
+
+_FIXED_POINTS: dict[str, dict[str, Any]] = {
+    "r_star": {"units": "m", "long_name": "leg length r on S of the fixed point"},
+    "vy_star": {"units": "m s-1", "long_name": "vertical velocity vy on S of the fixed point"},
+    "eig_re": {
+        "units": "1",
+        "long_name": "real part of the eigenvalues of the linearised map at the fixed point",
+    },
+    "eig_im": {
+        "units": "1",
+        "long_name": "imaginary part of the eigenvalues of the linearised map at the fixed point",
+    },
+    "stable": {
+        "long_name": "linear stability of the fixed point (all eigenvalues inside the unit circle)",
+        "flag_values": [0, 1],
+        "flag_meanings": "unstable stable",
+    },
+    "n_fixed_points": {
+        "units": "1",
+        "long_name": "number of fixed points of the one-step map found",
+    },
+}
+
+
+def _freeze(table: Mapping[str, Mapping[str, Any]]) -> Mapping[str, Mapping[str, Any]]:
+    return MappingProxyType({name: MappingProxyType(dict(attrs)) for name, attrs in table.items()})
+
+
+#: CF attributes of every variable and coordinate, by variable name.
+VARIABLE_ATTRS: Mapping[str, Mapping[str, Any]] = _freeze(
+    {**_COORDS, **_MESH, **_MAPS, **_REGIONS, **_FIXED_POINTS}
+)
+
+#: Data variables of each dataset of the package (coordinates excluded).
+DATASET_VARIABLES: Mapping[str, tuple[str, ...]] = MappingProxyType(
+    {
+        "mesh": tuple(_MESH),
+        "maps": tuple(_MAPS),
+        "regions": tuple(_REGIONS),
+        "fixed_points": tuple(_FIXED_POINTS),
+    }
+)
+
+
+def cf_attrs(name: str) -> dict[str, Any]:
+    """CF attributes of one variable.
+
+    Parameters
+    ----------
+    name : str
+        Variable or coordinate name, e.g. ``"R_outcome"``.
+
+    Returns
+    -------
+    dict
+        A fresh copy of the attributes (``units``, ``long_name``, and
+        ``flag_values`` / ``flag_meanings`` for codes).
+
+    Raises
+    ------
+    ValueError
+        If the variable has no entry in :data:`VARIABLE_ATTRS`.
+    """
+    try:
+        entry = VARIABLE_ATTRS[name]
+    except KeyError:
+        raise ValueError(
+            f"variable {name!r} has no CF attributes in slipgait.attrs.VARIABLE_ATTRS"
+        ) from None
+    return {
+        key: (list(value) if isinstance(value, list) else value) for key, value in entry.items()
+    }
+
+
+def apply_cf_attrs(ds: xr.Dataset) -> xr.Dataset:
+    """Set the CF attributes of every variable and coordinate of a dataset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Dataset whose data variables and coordinates are all registered in
+        :data:`VARIABLE_ATTRS`. Dimensions without a coordinate variable (such as
+        ``point``) need no entry.
+
+    Returns
+    -------
+    xarray.Dataset
+        A shallow copy of ``ds`` whose variables carry the registered attributes
+        (other attributes they had are kept); ``flag_values`` have the dtype of
+        their variable, as CF requires.
+
+    Raises
+    ------
+    ValueError
+        If a data variable or coordinate has no entry, naming all such variables.
+    """
+    missing = sorted(str(name) for name in ds.variables if name not in VARIABLE_ATTRS)
+    if missing:
+        raise ValueError(
+            "variables without CF attributes in slipgait.attrs.VARIABLE_ATTRS: "
+            + ", ".join(missing)
+        )
+    out = ds.copy(deep=False)
+    for name, variable in out.variables.items():
+        attrs = cf_attrs(str(name))
+        if "flag_values" in attrs:
+            attrs["flag_values"] = np.asarray(attrs["flag_values"], dtype=variable.dtype)
+        variable.attrs = {**variable.attrs, **attrs}
+    return out

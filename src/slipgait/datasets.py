@@ -1,0 +1,436 @@
+"""The one-step maps as xarray datasets: build, chunk, merge, read back.
+
+A maps dataset holds, for every mesh vertex (dim ``point``) and every angle of
+attack (dim ``alpha`` [degree]), the result of one running step R_alpha and one
+double-support step D_alpha (whose label says W or GR), as returned by
+:func:`slipgait.sweep`: image ``*_r``, ``*_vy``, ``*_vx`` on S, ``*_outcome`` code,
+``*_step_time``, ``*_step_length``, ``*_energy_error``, and ``D_gait``. The point
+coordinates ``r``, ``vy``, ``r_hat``, ``vy_hat`` come from the mesh. CF
+attributes come from :mod:`slipgait.attrs` and the global attributes from
+:func:`slipgait.io.provenance_attrs`.
+
+The workflow sweeps the angle grid in contiguous chunks (:func:`chunk_bounds`),
+one dataset per chunk, and joins them with :func:`merge_maps`, which checks that
+the chunks cover the grid exactly once, on the same mesh, with the same
+parameters and tolerances.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from slipgait.attrs import DATASET_VARIABLES, apply_cf_attrs
+from slipgait.io import provenance_attrs
+from slipgait.params import Params, Tolerances
+
+__all__ = [
+    "FLOAT32_SUFFIXES",
+    "POINT_COORDS",
+    "alpha_grid",
+    "chunk_alphas",
+    "chunk_bounds",
+    "maps_dataset",
+    "merge_maps",
+    "params_from_attrs",
+    "sweep_maps",
+    "tolerances_from_attrs",
+    "with_provenance",
+]
+
+#: Coordinates on the ``point`` dimension, copied from the mesh.
+POINT_COORDS = ("r", "vy", "r_hat", "vy_hat")
+
+#: Map variables stored in single precision (the images r, vy, vx stay double).
+FLOAT32_SUFFIXES = ("_step_time", "_step_length", "_energy_error")
+
+_PROVENANCE_KEYS = ("param_", "tolerance_")
+
+
+def alpha_grid(alpha_min: float, alpha_max: float, count: int) -> np.ndarray:
+    """Uniform grid of angles of attack, both ends included.
+
+    Parameters
+    ----------
+    alpha_min, alpha_max : float
+        First and last angle [degree], in (0, 90], ``alpha_min <= alpha_max``
+        (equal only for a single angle).
+    count : int
+        Number of angles, at least 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``numpy.linspace(alpha_min, alpha_max, count)`` [degree].
+
+    Raises
+    ------
+    ValueError
+        If an angle is outside (0, 90], the ends are in the wrong order, or the count
+        is not a positive integer.
+    """
+    lo, hi = float(alpha_min), float(alpha_max)
+    for name, value in (("alpha_min", lo), ("alpha_max", hi)):
+        if not (np.isfinite(value) and 0.0 < value <= 90.0):
+            raise ValueError(f"{name} must lie in (0, 90] degrees, got {value!r}")
+    n = int(count)
+    if n != count or n < 1:
+        raise ValueError(f"alpha count must be a positive integer, got {count!r}")
+    if hi < lo or (n > 1 and hi == lo):
+        raise ValueError(
+            f"alpha_max ({hi!r}) must exceed alpha_min ({lo!r}) for {n} angles"
+            if n > 1
+            else f"alpha_max ({hi!r}) must not be below alpha_min ({lo!r})"
+        )
+    if n == 1:
+        return np.array([lo])
+    return np.linspace(lo, hi, n)
+
+
+def chunk_bounds(count: int, n_chunks: int) -> list[tuple[int, int]]:
+    """Split ``range(count)`` into contiguous chunks of nearly equal size.
+
+    Parameters
+    ----------
+    count : int
+        Number of items (angles), at least 1.
+    n_chunks : int
+        Number of chunks, in ``1..count``.
+
+    Returns
+    -------
+    list of (int, int)
+        ``(start, stop)`` of each chunk; sizes differ by at most one and the chunks
+        cover ``0..count`` in order without overlap.
+
+    Raises
+    ------
+    ValueError
+        If ``n_chunks`` is not in ``1..count``.
+    """
+    n, k = int(count), int(n_chunks)
+    if n < 1:
+        raise ValueError(f"count must be at least 1, got {count!r}")
+    if not 1 <= k <= n:
+        raise ValueError(f"number of chunks must be in 1..{n} (the angle count), got {n_chunks!r}")
+    edges = [(i * n) // k for i in range(k + 1)]
+    return list(zip(edges[:-1], edges[1:], strict=True))
+
+
+def chunk_alphas(
+    alpha_min: float, alpha_max: float, count: int, chunk: int, n_chunks: int
+) -> np.ndarray:
+    """Angles of attack of one chunk of the grid.
+
+    Parameters
+    ----------
+    alpha_min, alpha_max : float
+        Ends of the grid [degree] (see :func:`alpha_grid`).
+    count : int
+        Number of angles of the whole grid.
+    chunk : int
+        Chunk index, in ``0..n_chunks-1``.
+    n_chunks : int
+        Number of chunks (see :func:`chunk_bounds`).
+
+    Returns
+    -------
+    numpy.ndarray
+        The chunk's slice of :func:`alpha_grid` [degree] (exactly equal values, so
+        merged chunks reproduce the grid bit for bit).
+
+    Raises
+    ------
+    ValueError
+        If the chunk index is out of range or the grid is invalid.
+    """
+    bounds = chunk_bounds(count, n_chunks)
+    if not 0 <= int(chunk) < len(bounds):
+        raise ValueError(f"chunk index must be in 0..{len(bounds) - 1}, got {chunk!r}")
+    start, stop = bounds[int(chunk)]
+    return alpha_grid(alpha_min, alpha_max, count)[start:stop]
+
+
+def with_provenance(ds: xr.Dataset, params: Params, tol: Tolerances, **extra: Any) -> xr.Dataset:
+    """Copy of a dataset with the provenance global attributes set.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Any dataset.
+    params : slipgait.Params
+        Parameters it was computed with.
+    tol : slipgait.Tolerances
+        Integrator tolerances it was computed with.
+    **extra
+        Further global attributes (numbers or strings), e.g. ``max_steps=25``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Shallow copy; existing global attributes are kept unless overwritten by
+        :func:`slipgait.io.provenance_attrs` or ``extra``.
+    """
+    out = ds.copy(deep=False)
+    out.attrs = {**ds.attrs, **provenance_attrs(params, tol), **extra}
+    return out
+
+
+def params_from_attrs(ds: xr.Dataset | Mapping[str, Any]) -> Params:
+    """Model parameters recorded in a dataset's (or JSON file's) provenance.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or mapping
+        Dataset with ``param_*`` global attributes, or such a mapping.
+
+    Returns
+    -------
+    slipgait.Params
+
+    Raises
+    ------
+    ValueError
+        If the attributes do not hold a complete parameter set.
+    """
+    attrs = ds.attrs if isinstance(ds, xr.Dataset) else ds
+    fields = {k[len("param_") :]: float(v) for k, v in attrs.items() if k.startswith("param_")}
+    try:
+        return Params(**fields)
+    except TypeError as err:
+        raise ValueError(f"dataset attributes hold no valid parameter set: {err}") from None
+
+
+def tolerances_from_attrs(ds: xr.Dataset | Mapping[str, Any]) -> Tolerances:
+    """Integrator tolerances recorded in a dataset's (or JSON file's) provenance.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or mapping
+        Dataset with ``tolerance_*`` global attributes, or such a mapping.
+
+    Returns
+    -------
+    slipgait.Tolerances
+
+    Raises
+    ------
+    ValueError
+        If the attributes do not hold a valid set of tolerances.
+    """
+    attrs = ds.attrs if isinstance(ds, xr.Dataset) else ds
+    fields = {
+        k[len("tolerance_") :]: (v.item() if isinstance(v, np.generic) else v)
+        for k, v in attrs.items()
+        if k.startswith("tolerance_")
+    }
+    try:
+        return Tolerances(**fields)
+    except TypeError as err:
+        raise ValueError(f"dataset attributes hold no valid tolerances: {err}") from None
+
+
+def maps_dataset(
+    out: Mapping[str, np.ndarray],
+    mesh: xr.Dataset,
+    alphas_deg: np.ndarray,
+    params: Params,
+    tol: Tolerances,
+) -> xr.Dataset:
+    """Maps dataset from the arrays returned by :func:`slipgait.sweep`.
+
+    Parameters
+    ----------
+    out : mapping of str to numpy.ndarray
+        Output of :func:`slipgait.sweep` for the mesh vertices: arrays of shape
+        (n_alpha, n_point) named ``R_*`` / ``D_*``.
+    mesh : xarray.Dataset
+        The mesh the sweep ran on (:func:`slipgait.mesh.disk_mesh`).
+    alphas_deg : numpy.ndarray
+        Angles of attack of the sweep [degree], shape (n_alpha,).
+    params : slipgait.Params
+        Parameters of the sweep.
+    tol : slipgait.Tolerances
+        Integrator tolerances of the sweep.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``alpha``, ``point``; CF attributes and provenance set.
+
+    Raises
+    ------
+    ValueError
+        If an array does not have shape (n_alpha, n_point), or a variable has no
+        CF attributes in :mod:`slipgait.attrs`.
+    """
+    alphas = np.asarray(alphas_deg, dtype=np.float64).reshape(-1)
+    n_point = int(mesh.sizes["point"])
+    shape = (alphas.size, n_point)
+    known = DATASET_VARIABLES["maps"]
+    order = sorted(out, key=lambda name: (known.index(name) if name in known else len(known), name))
+    data_vars = {}
+    for name in order:
+        values = np.asarray(out[name])
+        if values.shape != shape:
+            raise ValueError(f"sweep output {name!r} has shape {values.shape}, expected {shape}")
+        if name.endswith(FLOAT32_SUFFIXES):
+            values = values.astype(np.float32)
+        data_vars[name] = (("alpha", "point"), values)
+    coords = {"alpha": ("alpha", alphas)}
+    for name in POINT_COORDS:
+        coords[name] = ("point", np.asarray(mesh[name].values, dtype=np.float64))
+    ds = xr.Dataset(
+        data_vars=data_vars,
+        coords=coords,
+        attrs={"title": "one-step maps R_alpha and D_alpha on the section S"},
+    )
+    return with_provenance(apply_cf_attrs(ds), params, tol)
+
+
+@contextlib.contextmanager
+def _numba_threads(threads: int | None) -> Iterator[None]:
+    if threads is None:
+        yield
+        return
+    import numba
+
+    n = int(threads)
+    if n < 1:
+        raise ValueError(f"threads must be a positive integer, got {threads!r}")
+    old = numba.get_num_threads()
+    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(old)
+
+
+def sweep_maps(
+    mesh: xr.Dataset,
+    alphas_deg: np.ndarray,
+    params: Params,
+    tol: Tolerances,
+    threads: int | None = None,
+    families: Sequence[str] = ("R", "D"),
+) -> xr.Dataset:
+    """Run the one-step sweep on the mesh vertices and return it as a dataset.
+
+    Parameters
+    ----------
+    mesh : xarray.Dataset
+        Mesh of the energy disk (:func:`slipgait.mesh.disk_mesh`) at ``params.energy``.
+    alphas_deg : numpy.ndarray
+        Angles of attack [degree].
+    params : slipgait.Params
+        Model parameters.
+    tol : slipgait.Tolerances
+        Integrator tolerances.
+    threads : int, optional
+        Numba threads to use (default: numba's setting).
+    families : sequence of {"R", "D"}, optional
+        Map families to compute.
+
+    Returns
+    -------
+    xarray.Dataset
+        See :func:`maps_dataset`.
+
+    Raises
+    ------
+    ValueError
+        If the mesh was built at another energy than ``params.energy``.
+    """
+    from slipgait import sweep
+
+    mesh_energy = mesh.attrs.get("energy", mesh.attrs.get("param_energy"))
+    if mesh_energy is not None and not np.isclose(float(mesh_energy), params.energy, rtol=1e-12):
+        raise ValueError(
+            f"mesh was built at E = {float(mesh_energy)!r} J but the sweep is at "
+            f"E = {params.energy!r} J"
+        )
+    r = np.asarray(mesh["r"].values, dtype=np.float64)
+    vy = np.asarray(mesh["vy"].values, dtype=np.float64)
+    alphas = np.asarray(alphas_deg, dtype=np.float64).reshape(-1)
+    with _numba_threads(threads):
+        out = sweep(r, vy, alphas, params=params, tol=tol, families=tuple(families))
+    return maps_dataset(out, mesh, alphas, params, tol)
+
+
+def _provenance(ds: xr.Dataset) -> dict[str, Any]:
+    return {k: v for k, v in ds.attrs.items() if k.startswith(_PROVENANCE_KEYS)}
+
+
+def merge_maps(
+    chunks: Sequence[xr.Dataset], expected_alphas: np.ndarray | None = None
+) -> xr.Dataset:
+    """Join chunk datasets along ``alpha`` into one maps dataset.
+
+    Parameters
+    ----------
+    chunks : sequence of xarray.Dataset
+        Chunk datasets (:func:`sweep_maps`), in any order.
+    expected_alphas : numpy.ndarray, optional
+        The full angle grid [degree]; if given, the merged ``alpha`` must equal it
+        exactly (every angle present once).
+
+    Returns
+    -------
+    xarray.Dataset
+        The merged dataset, sorted by ``alpha``, with fresh provenance (and
+        ``chunk_git_commits`` if the chunks were made from different commits).
+
+    Raises
+    ------
+    ValueError
+        If there are no chunks, they differ in points, variables, parameters or
+        tolerances, an angle repeats, or the angles differ from ``expected_alphas``.
+    """
+    if len(chunks) == 0:
+        raise ValueError("no chunks to merge")
+    first = chunks[0]
+    ref_prov = _provenance(first)
+    for i, ds in enumerate(chunks[1:], start=1):
+        if set(ds.data_vars) != set(first.data_vars):
+            raise ValueError(
+                f"chunk {i} has variables {sorted(ds.data_vars)}, expected "
+                f"{sorted(first.data_vars)}"
+            )
+        for name in POINT_COORDS:
+            if not np.array_equal(ds[name].values, first[name].values):
+                raise ValueError(f"chunk {i} has other mesh points ({name!r} differs)")
+        prov = _provenance(ds)
+        if prov != ref_prov:
+            diff = sorted(k for k in set(prov) | set(ref_prov) if prov.get(k) != ref_prov.get(k))
+            raise ValueError(f"chunk {i} was computed with other settings: {', '.join(diff)}")
+    merged = xr.concat(
+        list(chunks),
+        dim="alpha",
+        data_vars="all",
+        coords="minimal",
+        compat="equals",
+        join="exact",
+        combine_attrs="override",
+    )
+    merged = merged.sortby("alpha")
+    alphas = merged["alpha"].values
+    if np.unique(alphas).size != alphas.size:
+        raise ValueError("chunks overlap: some angle of attack appears more than once")
+    if expected_alphas is not None:
+        expected = np.asarray(expected_alphas, dtype=np.float64).reshape(-1)
+        if alphas.shape != expected.shape or not np.array_equal(alphas, expected):
+            raise ValueError(
+                f"merged chunks have {alphas.size} angles but the grid has {expected.size}, "
+                "or the angles differ"
+            )
+    commits = sorted({str(ds.attrs.get("git_commit", "unknown")) for ds in chunks})
+    extra: dict[str, Any] = {"n_chunks": np.int32(len(chunks))}
+    if len(commits) > 1:
+        extra["chunk_git_commits"] = " ".join(commits)
+    merged.attrs = {k: v for k, v in first.attrs.items()}
+    merged = apply_cf_attrs(merged)
+    return with_provenance(merged, params_from_attrs(first), tolerances_from_attrs(first), **extra)

@@ -1,0 +1,288 @@
+"""Maps datasets: angle grid and chunks, CF attributes, provenance, merging, paths."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from slipgait import OUTCOME_NAMES, Params, Tolerances
+from slipgait.attrs import DATASET_VARIABLES, VARIABLE_ATTRS, apply_cf_attrs, cf_attrs
+from slipgait.datasets import (
+    alpha_grid,
+    chunk_alphas,
+    chunk_bounds,
+    maps_dataset,
+    merge_maps,
+    params_from_attrs,
+    sweep_maps,
+    tolerances_from_attrs,
+)
+from slipgait.io import open_dataset, write_netcdf
+from slipgait.mesh import disk_mesh
+from slipgait.paths import energy_tag, format_energy, parse_energy_tag, result_path
+
+P = Params()
+TOL = Tolerances()
+ALPHAS = alpha_grid(55.0, 90.0, 8)
+
+
+@pytest.fixture(scope="module")
+def mesh():
+    return disk_mesh(P, 200)
+
+
+@pytest.fixture(scope="module")
+def maps(mesh):
+    return sweep_maps(mesh, ALPHAS, P, TOL, threads=1)
+
+
+# --- angle grid and chunks -------------------------------------------------------------
+
+
+def test_alpha_grid():
+    np.testing.assert_array_equal(alpha_grid(55.0, 90.0, 400), np.linspace(55.0, 90.0, 400))
+    np.testing.assert_array_equal(alpha_grid(70.0, 70.0, 1), [70.0])
+
+
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        ((0.0, 90.0, 5), "alpha_min"),
+        ((55.0, 91.0, 5), "alpha_max"),
+        ((80.0, 60.0, 5), "exceed"),
+        ((60.0, 60.0, 3), "exceed"),
+        ((55.0, 90.0, 0), "count"),
+        ((55.0, 90.0, 2.5), "count"),
+    ],
+)
+def test_alpha_grid_rejects(args, match):
+    with pytest.raises(ValueError, match=match):
+        alpha_grid(*args)
+
+
+@pytest.mark.parametrize("count, n", [(1, 1), (7, 3), (100, 8), (400, 40), (5, 5)])
+def test_chunks_cover_grid_once(count, n):
+    bounds = chunk_bounds(count, n)
+    assert len(bounds) == n
+    assert bounds[0][0] == 0 and bounds[-1][1] == count
+    assert all(a[1] == b[0] for a, b in zip(bounds[:-1], bounds[1:], strict=True))
+    sizes = [b - a for a, b in bounds]
+    assert min(sizes) >= 1 and max(sizes) - min(sizes) <= 1
+    pieces = [chunk_alphas(55.0, 90.0, count, i, n) for i in range(n)]
+    np.testing.assert_array_equal(np.concatenate(pieces), alpha_grid(55.0, 90.0, count))
+
+
+def test_chunk_rejects():
+    with pytest.raises(ValueError, match="chunks"):
+        chunk_bounds(5, 6)
+    with pytest.raises(ValueError, match="chunk index"):
+        chunk_alphas(55.0, 90.0, 5, 5, 5)
+
+
+# --- maps dataset ------------------------------------------------------------------------
+
+
+def test_maps_dataset_layout(maps, mesh):
+    assert dict(maps.sizes) == {"alpha": ALPHAS.size, "point": mesh.sizes["point"]}
+    np.testing.assert_array_equal(maps["alpha"].values, ALPHAS)
+    for name in ("r", "vy", "r_hat", "vy_hat"):
+        np.testing.assert_array_equal(maps[name].values, mesh[name].values)
+        assert maps[name].dims == ("point",)
+    expected = {
+        "R_r",
+        "R_vy",
+        "R_outcome",
+        "R_step_time",
+        "R_step_length",
+        "R_energy_error",
+        "D_r",
+        "D_vy",
+        "D_outcome",
+        "D_gait",
+        "D_step_time",
+        "D_step_length",
+        "D_energy_error",
+    }
+    assert expected <= set(maps.data_vars)
+    assert set(maps.data_vars) <= set(DATASET_VARIABLES["maps"])
+    for name, var in maps.data_vars.items():
+        assert var.dims == ("alpha", "point")
+        assert "long_name" in var.attrs, name
+    assert maps["R_outcome"].dtype == np.int8 and maps["D_gait"].dtype == np.int8
+    assert maps["R_r"].dtype == np.float64
+
+
+def test_maps_content(maps):
+    for fam in ("R", "D"):
+        outcome = maps[f"{fam}_outcome"].values
+        assert outcome.min() >= 0 and outcome.max() < len(OUTCOME_NAMES)
+        ok = outcome == 0
+        assert ok.any(), f"no successful {fam} step"
+        # successes have finite images on the disk, failures NaN
+        r, vy = maps[f"{fam}_r"].values, maps[f"{fam}_vy"].values
+        assert np.all(np.isfinite(r[ok])) and np.all(np.isnan(r[~ok]))
+        assert bool(np.all(P.on_disk(r[ok], vy[ok])))
+        assert np.all(maps[f"{fam}_step_time"].values[ok] > 0)
+        assert np.all(maps[f"{fam}_energy_error"].values[ok] < 1e-6)
+    gait = maps["D_gait"].values[maps["D_outcome"].values == 0]
+    assert set(np.unique(gait)) <= {2, 3}
+    # points with r >= r0 are outside the stance domain
+    outside = maps["r"].values >= P.r0
+    assert outside.any()
+    assert np.all(maps["R_outcome"].values[:, outside] == 10)
+
+
+def test_cf_attributes(maps):
+    flags = maps["R_outcome"].attrs
+    assert flags["flag_meanings"].split() == list(OUTCOME_NAMES)
+    np.testing.assert_array_equal(flags["flag_values"], np.arange(len(OUTCOME_NAMES)))
+    assert flags["flag_values"].dtype == np.int8
+    assert maps["D_gait"].attrs["flag_meanings"] == "none R W GR"
+    assert maps["alpha"].attrs["units"] == "degree"
+    assert maps["R_vy"].attrs["units"] == "m s-1"
+    assert maps["D_step_time"].attrs["units"] == "s"
+    assert maps["D_energy_error"].attrs["units"] == "J"
+
+
+def test_provenance_recorded(maps):
+    assert params_from_attrs(maps) == P
+    assert tolerances_from_attrs(maps) == TOL
+    for key in ("slipgait_version", "git_commit", "created", "Conventions"):
+        assert key in maps.attrs
+
+
+def test_file_round_trip_keeps_everything(maps, tmp_path):
+    path = write_netcdf(maps, tmp_path / "maps.nc")
+    back = open_dataset(path)
+    xr.testing.assert_identical(back, maps)
+    assert back["R_outcome"].attrs["flag_values"].dtype == np.int8
+    assert params_from_attrs(back) == P
+
+
+def test_maps_dataset_rejects_bad_shape(mesh):
+    with pytest.raises(ValueError, match="shape"):
+        maps_dataset({"R_r": np.zeros((2, 3))}, mesh, ALPHAS, P, TOL)
+
+
+def test_unregistered_variable_rejected(mesh):
+    out = {
+        "R_r": np.zeros((ALPHAS.size, mesh.sizes["point"])),
+        "R_mystery": np.zeros((ALPHAS.size, mesh.sizes["point"])),
+    }
+    with pytest.raises(ValueError, match="R_mystery"):
+        maps_dataset(out, mesh, ALPHAS, P, TOL)
+
+
+def test_sweep_maps_rejects_other_energy(mesh):
+    with pytest.raises(ValueError, match="mesh was built"):
+        sweep_maps(mesh, ALPHAS[:1], P.with_energy(830.0), TOL)
+
+
+# --- merging chunks ----------------------------------------------------------------------
+
+
+def _chunks(mesh, n):
+    return [
+        sweep_maps(mesh, chunk_alphas(55.0, 90.0, ALPHAS.size, i, n), P, TOL, threads=1)
+        for i in range(n)
+    ]
+
+
+def test_merge_equals_single_sweep(mesh, maps):
+    chunks = _chunks(mesh, 3)
+    merged = merge_maps(chunks[::-1], expected_alphas=ALPHAS)
+    for name in maps.data_vars:
+        np.testing.assert_array_equal(merged[name].values, maps[name].values, err_msg=name)
+    np.testing.assert_array_equal(merged["alpha"].values, ALPHAS)
+    assert merged.attrs["n_chunks"] == 3
+    assert params_from_attrs(merged) == P
+    assert merged["R_outcome"].attrs["flag_meanings"] == maps["R_outcome"].attrs["flag_meanings"]
+
+
+def test_merge_detects_missing_and_repeated_chunks(mesh):
+    chunks = _chunks(mesh, 3)
+    with pytest.raises(ValueError, match="angles"):
+        merge_maps(chunks[:2], expected_alphas=ALPHAS)
+    with pytest.raises(ValueError, match="more than once"):
+        merge_maps([chunks[0], chunks[0]])
+
+
+def test_merge_detects_other_settings(mesh):
+    a = sweep_maps(mesh, ALPHAS[:2], P, TOL)
+    b = sweep_maps(mesh, ALPHAS[2:4], P, Tolerances(rtol=1e-9))
+    with pytest.raises(ValueError, match="tolerance_rtol"):
+        merge_maps([a, b])
+    other_mesh = disk_mesh(P, 201)
+    c = sweep_maps(other_mesh, ALPHAS[2:4], P, TOL)
+    with pytest.raises(ValueError):
+        merge_maps([a, c])
+    with pytest.raises(ValueError, match="no chunks"):
+        merge_maps([])
+
+
+# --- attributes registry -----------------------------------------------------------------
+
+
+def test_registry_covers_every_dataset():
+    regions = {
+        "steps",
+        "steps_interp",
+        "viability",
+        "viability_alpha_min",
+        "viability_alpha_max",
+        "alpha_to_stable",
+        "vy_after_stable_step",
+        "transition_alpha",
+    }
+    assert set(DATASET_VARIABLES["regions"]) == regions
+    assert {"r_star", "vy_star", "eig_re", "eig_im", "stable", "n_fixed_points"} == set(
+        DATASET_VARIABLES["fixed_points"]
+    )
+    for name, attrs in VARIABLE_ATTRS.items():
+        assert attrs["long_name"], name
+        if "flag_values" in attrs:
+            assert len(attrs["flag_values"]) == len(attrs["flag_meanings"].split()), name
+        elif name not in ("gait", "pair"):
+            assert "units" in attrs, name
+    assert cf_attrs("stable")["flag_meanings"] == "unstable stable"
+    assert cf_attrs("viability")["units"] == "degree"
+    assert cf_attrs("transition_alpha")["units"] == "degree"
+    with pytest.raises(ValueError, match="nope"):
+        cf_attrs("nope")
+
+
+def test_apply_cf_attrs_does_not_touch_input():
+    ds = xr.Dataset(
+        {"steps": (("gait", "point"), np.zeros((3, 2), dtype=np.int16))},
+        coords={"gait": ["R", "W", "GR"]},
+    )
+    ds["steps"].attrs["comment"] = "kept"
+    out = apply_cf_attrs(ds)
+    assert out["steps"].attrs["units"] == "1" and out["steps"].attrs["comment"] == "kept"
+    assert "units" not in ds["steps"].attrs
+    assert "long_name" in out["gait"].attrs
+
+
+# --- paths -------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "energy, tag",
+    [(820, "E820"), (820.0, "E820"), (820.5, "E820.5"), (780.25, "E780.25"), (1000, "E1000")],
+)
+def test_energy_tags(energy, tag):
+    assert energy_tag(energy) == tag
+    assert parse_energy_tag(tag) == float(energy)
+    assert parse_energy_tag(f"results/{tag}") == float(energy)
+    assert result_path("results", energy, "maps.nc").as_posix() == f"results/{tag}/maps.nc"
+
+
+@pytest.mark.parametrize("bad", [0.0, -5.0, float("nan"), float("inf"), 1e20])
+def test_energy_format_rejects(bad):
+    with pytest.raises(ValueError):
+        format_energy(bad)
+
+
+@pytest.mark.parametrize("bad", ["820", "Eabc", "E8.2.0", "E-5"])
+def test_parse_energy_tag_rejects(bad):
+    with pytest.raises(ValueError, match="energy folder"):
+        parse_energy_tag(bad)

@@ -1,0 +1,365 @@
+"""The Jupyter Book builds offline with warnings as errors, from the pages that exist.
+
+Static checks of the built HTML (no remote script, style sheet, font or image; MathJax
+served by the book; every relative link resolves) and of the build helper in
+``book/build.py`` (TOC order and filtering, unlisted notebooks, failure on a cell error or a
+Sphinx warning). The browser checks are in ``test_book_browser.py``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import re
+from html.parser import HTMLParser
+from pathlib import Path
+from types import ModuleType
+from urllib.parse import unquote, urlsplit
+
+import pytest
+import yaml
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+BOOK_DIR = REPO_ROOT / "book"
+
+CHAPTERS = [
+    "intro",
+    "notebooks/model",
+    "notebooks/finite_stability",
+    "notebooks/viability",
+    "notebooks/one_step",
+    "notebooks/transitions",
+    "notebooks/claims",
+    "notebooks/transition_example",
+    "notebooks/fixed_points",
+    "notebooks/planner",
+    "notebooks/energy_study",
+    "notebooks/performance",
+    "api",
+    "cli",
+    "reproduce",
+]
+MY_PAGES = ["intro", "notebooks/model", "notebooks/performance", "api", "cli", "reproduce"]
+REMOTE = re.compile(r"^(?:[a-z][a-z0-9+.-]*:)?//", re.IGNORECASE)
+CSS_URL = re.compile(r"""(?:url\(\s*['"]?|@import\s+['"])([^'")\s]+)""", re.IGNORECASE)
+
+
+class _Refs(HTMLParser):
+    """Collect the resources and links of one HTML page."""
+
+    RESOURCE_ATTRS = {
+        "script": "src",
+        "img": "src",
+        "iframe": "src",
+        "source": "src",
+        "video": "src",
+        "audio": "src",
+        "embed": "src",
+        "object": "data",
+    }
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.resources: list[str] = []  # loaded by the browser on page load
+        self.links: list[str] = []  # <a href>
+        self.inline_scripts: list[str] = []
+        self.styles: list[str] = []  # <style> bodies and style="" attributes
+        self.has_math = False
+        self._in: str | None = None
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        a = {k: v or "" for k, v in attrs}
+        if "math" in a.get("class", "").split():
+            self.has_math = True
+        if a.get("style"):
+            self.styles.append(a["style"])
+        if tag == "link" and a.get("href"):
+            self.resources.append(a["href"])
+        elif tag == "a" and a.get("href"):
+            self.links.append(a["href"])
+        elif tag in self.RESOURCE_ATTRS and a.get(self.RESOURCE_ATTRS[tag]):
+            self.resources.append(a[self.RESOURCE_ATTRS[tag]])
+        if tag in ("script", "style") and not a.get("src"):
+            self._in = tag
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag == self._in:
+            self._in = None
+
+    def handle_data(self, data: str) -> None:
+        if self._in == "script":
+            self.inline_scripts.append(data)
+        elif self._in == "style":
+            self.styles.append(data)
+
+
+def _parse(page: Path) -> _Refs:
+    refs = _Refs()
+    refs.feed(page.read_text(encoding="utf-8"))
+    return refs
+
+
+def _local_target(page: Path, ref: str) -> Path | None:
+    """File a relative reference of ``page`` points to; None for fragments and data URLs."""
+    parts = urlsplit(ref)
+    if parts.scheme in ("data", "mailto", "javascript") or not parts.path:
+        return None
+    return (page.parent / unquote(parts.path)).resolve()
+
+
+# --------------------------------------------------------------------------- build helper
+
+
+def test_toc_lists_the_chapters_in_reading_order(book_build: ModuleType) -> None:
+    assert book_build.toc_files(book_build.load_toc()) == CHAPTERS
+
+
+def test_every_notebook_has_a_place_in_the_toc(book_build: ModuleType) -> None:
+    assert book_build.unlisted_notebooks(book_build.load_toc()) == []
+
+
+def test_unlisted_notebook_is_named(book_build: ModuleType, tmp_path: Path) -> None:
+    (tmp_path / "model.md").write_text("# model\n")
+    (tmp_path / "extra_study.md").write_text("# extra\n")
+    assert book_build.unlisted_notebooks(book_build.load_toc(), tmp_path) == ["extra_study.md"]
+    with pytest.raises(book_build.BookBuildError, match=r"notebooks/extra_study\.md"):
+        book_build.stage_source(tmp_path / "stage", tmp_path, tmp_path)
+
+
+def test_filter_toc_drops_missing_pages_and_empty_parts(
+    book_build: ModuleType, tmp_path: Path
+) -> None:
+    for name in ("intro", "notebooks/model", "notebooks/claims", "api"):
+        (tmp_path / f"{name}.md").parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / f"{name}.md").write_text(f"# {name}\n")
+    toc = book_build.filter_toc(book_build.load_toc(), tmp_path)
+    assert book_build.toc_files(toc) == ["intro", "notebooks/model", "notebooks/claims", "api"]
+    assert [p["caption"] for p in toc["parts"]] == ["The model", "Findings", "Software"]
+    (tmp_path / "notebooks" / "claims.md").unlink()
+    toc = book_build.filter_toc(book_build.load_toc(), tmp_path)
+    assert [p["caption"] for p in toc["parts"]] == ["The model", "Software"]
+    (tmp_path / "intro.md").unlink()
+    with pytest.raises(book_build.BookBuildError, match="root page"):
+        book_build.filter_toc(book_build.load_toc(), tmp_path)
+
+
+def test_missing_results_folder_is_a_value_error(book_build: ModuleType, tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="does_not_exist"):
+        book_build.build_book(tmp_path / "does_not_exist", tmp_path / "out")
+
+
+def test_mathjax_is_pinned_to_version_3_by_npm_lock() -> None:
+    package = json.loads((BOOK_DIR / "package.json").read_text())
+    lock = json.loads((BOOK_DIR / "package-lock.json").read_text())
+    wanted = package["dependencies"]["mathjax"]
+    locked = lock["packages"]["node_modules/mathjax"]["version"]
+    assert locked.split(".")[0] == "3"
+    assert lock["packages"][""]["dependencies"]["mathjax"] == wanted
+    assert locked == wanted.lstrip("^~=")
+
+
+def test_docstring_bars_are_escaped_outside_literals() -> None:
+    spec = importlib.util.spec_from_file_location(
+        "slipgait_book_plain_docstrings", BOOK_DIR / "_ext" / "plain_docstrings.py"
+    )
+    ext = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ext)
+    assert ext.escape_bars("|E_after - E| [J]") == r"\|E_after - E\| [J]"
+    assert ext.escape_bars("``|vy| < tol`` and |vy|") == r"``|vy| < tol`` and \|vy\|"
+    assert ext.escape_bars(":math:`|x|` or a \\| b") == ":math:`|x|` or a \\| b"
+
+
+@pytest.mark.parametrize(
+    "broken",
+    [
+        pytest.param("```{code-cell} ipython3\nraise RuntimeError('boom')\n```\n", id="cell-error"),
+        pytest.param("See {doc}`no_such_page`.\n", id="sphinx-warning"),
+    ],
+)
+def test_build_fails_on_a_cell_error_or_a_warning(
+    book_build: ModuleType, tmp_path: Path, broken: str
+) -> None:
+    notebooks = tmp_path / "notebooks"
+    notebooks.mkdir()
+    text = (REPO_ROOT / "notebooks" / "model.md").read_text(encoding="utf-8")
+    header_end = text.index("---", 3) + 3
+    (notebooks / "model.md").write_text(
+        text[:header_end] + "\n\n# Broken model\n\n" + broken, encoding="utf-8"
+    )
+    results = tmp_path / "results"
+    results.mkdir()
+    with pytest.raises(book_build.BookBuildError, match="jupyter-book build failed"):
+        book_build.build_book(results, tmp_path / "out", notebooks_dir=notebooks)
+
+
+# --------------------------------------------------------------------------- built book
+
+
+def test_every_existing_toc_page_is_built(book_build: ModuleType, book_html: Path) -> None:
+    source = book_html.parent / "source"
+    staged = yaml.safe_load((source / "_toc.yml").read_text()) if source.is_dir() else None
+    expected = [
+        name
+        for name in CHAPTERS
+        if (REPO_ROOT / f"{name}.md").is_file() or (BOOK_DIR / f"{name}.md").is_file()
+    ]
+    for name in MY_PAGES:
+        assert name in expected, f"{name}.md is missing from the repository"
+    if staged is not None:
+        assert book_build.toc_files(staged) == expected
+    for name in expected:
+        assert (book_html / f"{name}.html").is_file(), f"{name}.html was not built"
+    assert (book_html / "index.html").is_file()
+
+
+def test_no_remote_resources_in_pages(built_pages: list[Path]) -> None:
+    problems = []
+    for page in built_pages:
+        refs = _parse(page)
+        for ref in refs.resources:
+            if REMOTE.match(ref):
+                problems.append(f"{page.name}: loads {ref}")
+        for body in refs.inline_scripts:
+            problems += [
+                f"{page.name}: inline script names {u}" for u in re.findall(r"https?://\S+", body)
+            ]
+        for style in refs.styles:
+            problems += [
+                f"{page.name}: style loads {u}" for u in CSS_URL.findall(style) if REMOTE.match(u)
+            ]
+    assert not problems, "\n".join(problems)
+
+
+def test_no_remote_urls_in_style_sheets(book_html: Path) -> None:
+    sheets = sorted(book_html.rglob("*.css"))
+    assert sheets
+    problems = [
+        f"{css.relative_to(book_html)}: {url}"
+        for css in sheets
+        for url in CSS_URL.findall(css.read_text(encoding="utf-8", errors="replace"))
+        if REMOTE.match(url)
+    ]
+    assert not problems, "\n".join(problems)
+
+
+def test_relative_references_resolve(built_pages: list[Path]) -> None:
+    missing = []
+    for page in built_pages:
+        refs = _parse(page)
+        for ref in refs.resources + refs.links:
+            if REMOTE.match(ref) or urlsplit(ref).scheme:
+                continue
+            target = _local_target(page, ref)
+            if target is not None and not target.exists():
+                missing.append(f"{page.name}: {ref}")
+    assert not missing, "\n".join(missing)
+
+
+def test_mathjax_is_served_by_the_book(book_html: Path, built_pages: list[Path]) -> None:
+    with_math = [p for p in built_pages if _parse(p).has_math]
+    assert book_html / "notebooks" / "model.html" in with_math
+    for page in with_math:
+        scripts = [r for r in _parse(page).resources if "mathjax" in r]
+        assert len(scripts) == 1, f"{page.name}: MathJax scripts {scripts}"
+        target = _local_target(page, scripts[0])
+        assert target == (book_html / "_static" / "mathjax" / "tex-mml-chtml.js").resolve()
+        assert target.is_file()
+    fonts = book_html / "_static" / "mathjax" / "output" / "chtml" / "fonts" / "woff-v2"
+    assert len(list(fonts.glob("*.woff"))) > 10
+
+
+def test_my_pages_have_their_content(book_html: Path) -> None:
+    model = (book_html / "notebooks" / "model.html").read_text(encoding="utf-8")
+    assert "L     = 0.086" in model and "omega = 13.69" in model
+    assert "r_0\\sin\\alpha" in model and "Decision" in model
+    assert "<img" in model
+    api = (book_html / "api.html").read_text(encoding="utf-8")
+    for name in ("Params", "Tolerances", "step", "sweep", "iterate", "trajectory", "StepResult"):
+        assert f'id="slipgait.{name}"' in api, f"api page lacks slipgait.{name}"
+    cli = (book_html / "cli.html").read_text(encoding="utf-8")
+    assert "$ slipgait step --help" in cli and "usage: slipgait" in cli
+    reproduce = (book_html / "reproduce.html").read_text(encoding="utf-8")
+    assert "snakemake -j2" in reproduce and "26,358,400" in reproduce
+    performance = (book_html / "notebooks" / "performance.html").read_text(encoding="utf-8")
+    if (REPO_ROOT / "benchmarks" / "results.json").is_file():
+        assert "Measured results from" in performance
+    else:
+        assert "python benchmarks/bench_sweep.py" in performance
+
+
+# --------------------------------------------------------------------------- performance page
+
+
+def _run_performance_page(monkeypatch: pytest.MonkeyPatch, bench: Path) -> str:
+    import jupytext
+    from nbclient import NotebookClient
+
+    monkeypatch.setenv("SLIPGAIT_BENCHMARK_RESULTS", str(bench))
+    nb = jupytext.read(REPO_ROOT / "notebooks" / "performance.md")
+    NotebookClient(nb, timeout=120, kernel_name="python3").execute()
+    texts = []
+    for cell in nb.cells:
+        for out in cell.get("outputs", []):
+            texts.append(out.get("text", ""))
+            texts.extend(str(v) for v in out.get("data", {}).values())
+    return "\n".join(texts)
+
+
+def test_performance_page_without_results_says_how_to_measure(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    text = _run_performance_page(monkeypatch, tmp_path / "results.json")
+    assert "python benchmarks/bench_sweep.py" in text
+    assert not re.search(r"\d+\.\d+ h", text)
+
+
+def test_performance_page_shows_the_recorded_numbers(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    bench = tmp_path / "results.json"
+    record = {
+        "maps_per_second": {"slipgait": 12345.6, "scipy": 78.9},
+        "speedup": 156.5,
+        "paper_sweep_seconds": 7200.0,
+        "command": "python benchmarks/bench_sweep.py --points 500",
+        "machine": "test machine, 2 cores",
+        "date": "2026-01-02",
+    }
+    bench.write_text(json.dumps(record))
+    text = _run_performance_page(monkeypatch, bench)
+    for expected in (
+        "12,345.6",
+        "78.90",
+        "156.5",
+        "7,200 s (2.00 h)",
+        "test machine",
+        "2026-01-02",
+    ):
+        assert expected in text
+
+
+def test_performance_page_rejects_a_malformed_file(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    from nbclient.exceptions import CellExecutionError
+
+    bench = tmp_path / "results.json"
+    bench.write_text(json.dumps({"maps_per_second": {"slipgait": 1.0}}))
+    with pytest.raises(CellExecutionError, match="speedup"):
+        _run_performance_page(monkeypatch, bench)
+
+
+def test_staged_copy_is_removed_and_rebuilt(book_build: ModuleType, tmp_path: Path) -> None:
+    es5 = tmp_path / "es5"
+    (es5 / "output").mkdir(parents=True)
+    (es5 / "tex-mml-chtml.js").write_text("")
+    (es5 / "tex-svg.js").write_text("")
+    stage = tmp_path / "stage"
+    (stage / "stale.md").parent.mkdir(parents=True)
+    (stage / "stale.md").write_text("# stale\n")
+    book_build.stage_source(stage, es5, REPO_ROOT / "notebooks")
+    assert not (stage / "stale.md").exists()
+    assert (stage / "notebooks" / "model.md").is_file()
+    assert not (stage / "build.py").exists() and not (stage / "_vendor").exists()
+    mathjax = stage / "_mathjax_extra" / "_static" / "mathjax"
+    assert sorted(p.name for p in mathjax.iterdir()) == ["output", "tex-mml-chtml.js"]

@@ -465,8 +465,11 @@ def max_consecutive_steps_direct(
     best = np.zeros(r.size, dtype=np.int16)
     # angles with many first-step successes first: the cap is reached early and prunes later work
     order = np.argsort(-first_success.sum(axis=1), kind="stable")
+    # points in a fixed shuffled order, so that long chains (plateaus, which are contiguous in
+    # the mesh's vertex order) are spread over the threads of the parallel kernel
+    shuffled = np.random.default_rng(0).permutation(r.size)
     for a in order:
-        idx = np.flatnonzero(first_success[a] & (best < max_steps))
+        idx = shuffled[first_success[a][shuffled] & (best[shuffled] < max_steps)]
         if idx.size == 0:
             continue
         n = constant_alpha_steps(

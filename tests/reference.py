@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import minimize_scalar
+from scipy.optimize import brentq, minimize_scalar
 
 OUTCOME_NAMES: tuple[str, ...] = (
     "success",
@@ -47,6 +47,24 @@ OUTCOME_NAMES: tuple[str, ...] = (
     "integrator_failure",
 )
 CODE: dict[str, int] = {name: i for i, name in enumerate(OUTCOME_NAMES)}
+
+#: Steps in which a guard makes a short excursion past zero (in and out within ~1-15 ms: a
+#: leg stretching past r0, the body dipping below the touchdown height, vx dipping below 0).
+#: An event locator that compares guard signs only at the ends of its steps misses them
+#: (solve_ivp did, in a first version of this reference). Columns: energy [J], gait,
+#: r [m], vy [m/s], alpha [deg], the excursion.
+HARD_CASES: tuple[tuple[float, str, float, float, float, str], ...] = (
+    (820.0, "W", 0.9459317329351745, 0.6399149250346801, 71.10943068737103, "leg > r0"),
+    (820.0, "R", 0.9459317329351745, 0.6399149250346801, 71.10943068737103, "leg > r0"),
+    (790.0, "W", 0.9724269134472407, 0.29070084588628453, 55.09687793879432, "leg > r0"),
+    (790.0, "R", 0.9909204130782625, -0.20062896723156, 67.59369997649777, "leg > r0"),
+    (790.0, "W", 0.9031653313555035, -0.24348147141336687, 70.1723419621874, "leg > r0"),
+    (820.0, "W", 0.9630298548787762, -1.061694635673316, 60.32029770193371, "y < h_td"),
+    (790.0, "GR", 0.9343018165638298, 0.5499289377257359, 61.1697464999272, "y < h_td"),
+    (900.0, "GR", 0.9115986343611451, -0.8255396715210909, 61.26838050567126, "y < h_td"),
+    (820.0, "W", 0.9310266818098171, -0.3573362961718827, 63.69717639137793, "vx < 0"),
+    (790.0, "W", 0.970255252603558, -0.3091332704708514, 63.443014747323126, "vx < 0"),
+)
 
 #: Guard values [m] or [m/s] closer to zero than this at a decisive instant make a case
 #: "near an outcome boundary" (see :func:`reference_step`).
@@ -296,6 +314,9 @@ class ChartRecord:
         Name of the guard that ended the chart, or ``"time_limit"``.
     energy_drift : float
         Max |E(t) - E(t_start)| [J] on a dense sample of the chart.
+    recovered_event : bool
+        True when solve_ivp stepped over a crossing (in and out within one step) and the
+        event was found on the fine sample of the dense output instead.
     """
 
     kind: str
@@ -305,6 +326,7 @@ class ChartRecord:
     sol: object
     ended_by: str
     energy_drift: float
+    recovered_event: bool = False
 
 
 @dataclass
@@ -345,6 +367,9 @@ class RefResult:
         D: back-leg lift-off); NaN if not reached.
     touchdown_rdot : float
         D only: old leg's rdot [m/s] at the swing-leg touchdown.
+    touchdown_gait : str or None
+        D only: "W" (rdot < 0) or "GR" (rdot > 0) once the swing leg touched down, whatever
+        happened afterwards; None before.
     """
 
     family: str
@@ -364,6 +389,7 @@ class RefResult:
     charts: list[ChartRecord] = field(default_factory=list)
     liftoff_height: float = math.nan
     touchdown_rdot: float = math.nan
+    touchdown_gait: str | None = None
 
     @property
     def outcome_name(self) -> str:
@@ -432,6 +458,43 @@ def _graze_margin(guard: Guard, sol, t_end: float, p: RefParams, margin: _Margin
         margin.add(opt.fun, f"{label}: {guard.name} grazes zero at t={opt.x:.6g}")
 
 
+def _first_crossing(guards: list[Guard], sol, t_end: float, p: RefParams):
+    """Earliest crossing in its stated direction of any guard on (0, t_end], or None.
+
+    Each integrator step is sampled at 16 sub-intervals; a crossing is a strict sign change
+    (``g < 0 <= g_next`` upwards, ``g > 0 >= g_next`` downwards), so a guard that is zero
+    at the start of the chart and moves away does not fire. Returns (guard index, time).
+    """
+    steps = np.asarray(sol.ts, dtype=float)
+    steps = steps[steps < t_end]
+    grid = np.unique(
+        np.concatenate(
+            [
+                np.linspace(a, min(b, t_end), 17)
+                for a, b in zip(steps, np.append(steps[1:], t_end), strict=True)
+            ]
+            + [[t_end]]
+        )
+    )
+    states = sol(grid)
+    best = None
+    for j, guard in enumerate(guards):
+        gs = guard.value(states, p)
+        if guard.direction > 0:
+            idx = np.nonzero((gs[:-1] < 0.0) & (gs[1:] >= 0.0))[0]
+        else:
+            idx = np.nonzero((gs[:-1] > 0.0) & (gs[1:] <= 0.0))[0]
+        if len(idx) == 0:
+            continue
+        a, b = grid[idx[0]], grid[idx[0] + 1]
+        if best is not None and a >= best[1]:
+            continue
+        t_root = brentq(lambda t, guard=guard: float(guard.value(sol(t), p)), a, b, xtol=1e-15)
+        if best is None or t_root < best[1]:
+            best = (j, float(t_root))
+    return best
+
+
 def _run_chart(
     kind: str,
     feet: tuple[float, ...],
@@ -441,6 +504,7 @@ def _run_chart(
     rtol: float,
     atol: float,
     t_max: float,
+    max_step: float,
     index: int,
     t_offset: float,
     margin: _Margin,
@@ -466,6 +530,7 @@ def _run_chart(
         method="DOP853",
         rtol=rtol,
         atol=atol,
+        max_step=max_step,
         events=events,
         dense_output=True,
     )
@@ -479,6 +544,16 @@ def _run_chart(
         fired = hits[0]
         if len(hits) > 1:
             margin.add(0.0, f"{label}: exact tie of {[guards[i].name for i in hits]}")
+    # solve_ivp only compares guard signs at step ends, so a guard that crosses and comes
+    # back within one step (a long flight step is exact for a parabola) is missed. Look for
+    # an earlier crossing on a fine sample of the dense output and take it if there is one.
+    early = _first_crossing(guards, sol.sol, t_end, p)
+    recovered = False
+    if early is not None and early[1] < t_end - 1e-12:
+        fired, t_end = early
+        state_end = np.asarray(sol.sol(t_end), dtype=float)
+        recovered = True
+    if fired is not None:
         if t_max - t_end < DEFAULT_GUARD_TOL:  # an event just before the limit ties with it
             margin.add(t_max - t_end, f"{label}: event ties the time limit")
     # decisive guard values
@@ -516,6 +591,7 @@ def _run_chart(
         sol=sol.sol,
         ended_by=guards[fired].name if fired is not None else "time_limit",
         energy_drift=drift,
+        recovered_event=recovered,
     )
     result = guards[fired].result if fired is not None else "time_limit"
     return result, state_end, record, chart
@@ -542,6 +618,7 @@ def reference_step(
     rtol: float = 1e-12,
     atol: float = 1e-13,
     t_max: float = 5.0,
+    max_step: float = math.inf,
 ) -> RefResult:
     """One step of R_alpha (``family="R"``) or D_alpha (``family="D"``) from S.
 
@@ -562,6 +639,8 @@ def reference_step(
         DOP853 tolerances.
     t_max : float
         Time limit per chart [s].
+    max_step : float
+        Largest integrator step [s] (default: unbounded, as accuracy dictates).
 
     Returns
     -------
@@ -602,7 +681,7 @@ def reference_step(
     state = np.array([0.0, r, vx, vy], dtype=float)
     foot = 0.0
     t = 0.0
-    common = dict(p=p, rtol=rtol, atol=atol, t_max=t_max, margin=margin)
+    common = dict(p=p, rtol=rtol, atol=atol, t_max=t_max, max_step=max_step, margin=margin)
     e_nominal = p.energy
     drift = abs(mechanical_energy(state, (foot,), p) - e_nominal)
 
@@ -662,6 +741,7 @@ def reference_step(
         res.touchdown_rdot = float((dx * end[2] + y * end[3]) / math.hypot(dx, y))
         margin.add(res.touchdown_rdot, "W/GR label: old leg rdot at touchdown")
         label = "W" if res.touchdown_rdot < 0.0 else "GR"
+        res.touchdown_gait = label
         new_foot = float(end[0] + p.r0 * math.cos(alpha))
         state = end
         guards = [

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from reference import (
     CODE,
+    HARD_CASES,
     TABLE_I,
     RefParams,
     mechanical_energy,
@@ -243,3 +244,15 @@ def test_time_limit_and_wrong_gait_labels():
     code_gr, _ = reference_gait_step("GR", 0.9575, 0.0, 72.0)
     assert res.ok
     assert {code_w, code_gr} == {CODE["success"], CODE["wrong_gait"]}
+
+
+@pytest.mark.parametrize(("energy", "gait", "r", "vy", "alpha", "excursion"), HARD_CASES)
+def test_hard_cases_independent_of_step_size(energy, gait, r, vy, alpha, excursion):
+    """With 1 ms steps no excursion can hide inside a step: same outcome and events."""
+    p = RefParams(energy=energy)
+    code, free = reference_gait_step(gait, r, vy, alpha, p)
+    code_small, small = reference_gait_step(gait, r, vy, alpha, p, max_step=1e-3)
+    assert code == code_small, excursion
+    assert [e.name for e in free.events] == [e.name for e in small.events]
+    for a, b in zip(free.events, small.events, strict=True):
+        assert a.t == pytest.approx(b.t, abs=1e-9)

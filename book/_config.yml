@@ -100,6 +100,8 @@ sphinx:
     html_extra_path: [_mathjax_extra]
     # myst-nb would load require.js and the ipywidgets manager from CDNs for widget output.
     nb_ipywidgets_js: {}
+    # Markdown displayed by a cell (IPython.display.Markdown) is parsed as MyST, with tables.
+    nb_render_markdown_format: myst
     # Jupyter Book turns on the intersphinx extension; it must never fetch inventories.
     intersphinx_mapping: {}
     intersphinx_disabled_reftypes: ["*"]

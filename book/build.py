@@ -30,6 +30,7 @@ import copy
 import fcntl
 import filecmp
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -78,6 +79,7 @@ NOT_STAGED = frozenset(
     }
 )
 PAGE_SUFFIXES = (".md", ".ipynb", ".rst")
+_ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 
 class BookBuildError(RuntimeError):
@@ -340,13 +342,28 @@ def build_book(results_dir: Path, out_dir: Path, *, notebooks_dir: Path | None =
     if done.returncode != 0 or not (html_dir / "index.html").is_file():
         raise BookBuildError(
             f"jupyter-book build failed (exit {done.returncode}); the first warning or "
-            "error in the output above is the cause"
+            "error in the output above is the cause" + _notebook_errors(html_dir)
         )
     return html_dir
 
 
+def _notebook_errors(html_dir: Path, tail: int = 25) -> str:
+    """The last lines of each notebook's saved traceback (myst-nb writes reports/*.err.log)."""
+    logs = sorted((html_dir / "reports").rglob("*.err.log")) if html_dir.is_dir() else []
+    text = ""
+    for log in logs:
+        raw = log.read_text(encoding="utf-8", errors="replace")
+        lines = _ANSI.sub("", raw).rstrip().splitlines()
+        text += f"\n\n--- {log.relative_to(html_dir)} (last {tail} lines) ---\n"
+        text += "\n".join(lines[-tail:])
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point: ``python book/build.py [--results DIR] [--out DIR]``.
+
+    ``--notebooks DIR`` builds the book with the notebooks of another folder (for example
+    a subset of the chapters while writing one).
 
     Parameters
     ----------
@@ -371,9 +388,15 @@ def main(argv: list[str] | None = None) -> int:
         default=BOOK_DIR,
         help="build root; the HTML goes to OUT/_build/html (default: book/)",
     )
+    parser.add_argument(
+        "--notebooks",
+        type=Path,
+        default=NOTEBOOKS_DIR,
+        help="folder of the MyST notebooks to include (default: the repository's notebooks/)",
+    )
     args = parser.parse_args(argv)
     try:
-        html = build_book(args.results, args.out)
+        html = build_book(args.results, args.out, notebooks_dir=args.notebooks)
     except (BookBuildError, ValueError) as exc:
         print(f"book build failed: {exc}", file=sys.stderr)
         return 1

@@ -3,9 +3,9 @@
 The book is built once per session with :func:`build_book` from ``book/build.py`` (warnings
 as errors, notebooks executed), unless ``SLIPGAIT_BOOK_HTML`` names the HTML folder of a book
 that is already built. The results folder the notebooks read is, in order of preference:
-``$SLIPGAIT_RESULTS``; the session fixture ``workflow_results_dir`` if a conftest defines it
-(the workflow tests' end-to-end run of a tiny configuration); an empty folder otherwise, which
-is enough for the pages that do not read datasets and makes every page that does fail loudly.
+``$SLIPGAIT_RESULTS``; the session fixture ``tiny_results`` if a conftest visible here
+defines it (the workflow tests' end-to-end run of config/test.yaml); an empty folder if no
+notebook reads datasets. Otherwise the tests fail and say so.
 """
 
 from __future__ import annotations
@@ -20,6 +20,8 @@ import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 BOOK_DIR = REPO_ROOT / "book"
+#: Notebooks that do not read the workflow's datasets.
+DATA_FREE = frozenset({"model.md", "performance.md"})
 
 
 def _load_module(name: str, path: Path) -> ModuleType:
@@ -46,9 +48,19 @@ def book_results_dir(request: pytest.FixtureRequest, tmp_path_factory) -> Path:
         assert path.is_dir(), f"SLIPGAIT_RESULTS={path} is not a folder"
         return path
     try:
-        return Path(request.getfixturevalue("workflow_results_dir"))
+        return Path(request.getfixturevalue("tiny_results"))
     except pytest.FixtureLookupError:
-        return tmp_path_factory.mktemp("empty_results")
+        pass
+    readers = sorted(
+        p.name for p in (REPO_ROOT / "notebooks").glob("*.md") if p.name not in DATA_FREE
+    )
+    if readers:
+        pytest.fail(
+            f"notebooks {', '.join(readers)} read the workflow's datasets, but the book tests "
+            "got none: set SLIPGAIT_RESULTS, or make the session fixture `tiny_results` "
+            "(tests/workflow/conftest.py) visible here by moving it to tests/conftest.py"
+        )
+    return tmp_path_factory.mktemp("empty_results")
 
 
 @pytest.fixture(scope="session")

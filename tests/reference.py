@@ -467,6 +467,8 @@ def _first_crossing(guards: list[Guard], sol, t_end: float, p: RefParams):
     """
     steps = np.asarray(sol.ts, dtype=float)
     steps = steps[steps < t_end]
+    if steps.size == 0:  # the chart ended where it started
+        return None
     grid = np.unique(
         np.concatenate(
             [
@@ -734,8 +736,8 @@ def reference_step(
         final_feet = (new_foot,)
         res.gait = "R" if result == "success" else None
     else:
-        if end[0] <= foot:
-            raise RuntimeError("touchdown with the mass behind the stance foot (theta <= pi/2)")
+        if end[0] <= foot:  # theta <= pi/2: only when the guard starts at zero (a boundary)
+            margin.add(0.0, "touchdown with theta <= pi/2 at the chart start")
         old = foot
         dx, y = end[0] - old, end[1]
         res.touchdown_rdot = float((dx * end[2] + y * end[3]) / math.hypot(dx, y))

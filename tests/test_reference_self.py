@@ -256,3 +256,23 @@ def test_hard_cases_independent_of_step_size(energy, gait, r, vy, alpha, excursi
     assert [e.name for e in free.events] == [e.name for e in small.events]
     for a, b in zip(free.events, small.events, strict=True):
         assert a.t == pytest.approx(b.t, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("fam", "r", "lo", "hi"), [("R", 0.8825, 78.0, 78.5), ("D", 0.9575, 73.0, 73.5)]
+)
+def test_boundary_rule_flags_outcome_boundaries(fam, r, lo, hi):
+    """Bisecting alpha onto an outcome boundary ends in cases flagged as near the boundary."""
+    code_lo = reference_step(fam, r, 0.0, lo).outcome
+    code_hi = reference_step(fam, r, 0.0, hi).outcome
+    assert code_lo != code_hi
+    assert not reference_step(fam, r, 0.0, lo).near_boundary()
+    for _ in range(45):
+        mid = 0.5 * (lo + hi)
+        if reference_step(fam, r, 0.0, mid).outcome == code_lo:
+            lo = mid
+        else:
+            hi = mid
+    assert hi - lo < 1e-10
+    assert reference_step(fam, r, 0.0, lo).near_boundary()
+    assert reference_step(fam, r, 0.0, hi).near_boundary()

@@ -1,0 +1,72 @@
+"""Energy study (rules ``energy_summary`` and ``energy_study``).
+
+``energy_summary``: region sizes, plateau angles and stable fixed-point angles of one energy.
+``energy_study``: the summaries of all energies joined along ``energy``, and its figures.
+"""
+
+import logging
+from pathlib import Path
+
+from _wflog import run
+
+from slipgait import Params, Tolerances
+from slipgait.energy_study import (
+    coexistence_summary,
+    collect_energy_study,
+    summarize_energy,
+    write_energy_figures,
+)
+from slipgait.io import open_dataset, write_netcdf
+
+LOG = logging.getLogger("slipgait.workflow")
+
+
+def summary(smk) -> None:
+    params = Params(**smk.params.model)
+    tol = Tolerances(**smk.params.tolerances)
+    fixed_points = (
+        open_dataset(smk.input.fixed_points) if "fixed_points" in smk.input.keys() else None
+    )
+    LOG.info("fixed points: %s", "used" if fixed_points is not None else "not computed")
+    ds = summarize_energy(
+        open_dataset(smk.input.regions),
+        open_dataset(smk.input.mesh),
+        open_dataset(smk.input.maps),
+        params,
+        tol,
+        fixed_points=fixed_points,
+        max_steps=smk.params.max_steps,
+        threads=smk.threads,
+    )
+    for name in ("frac_finite_stable", "frac_viable_2deg", "frac_one_step_to_stable"):
+        values = ds[name].values.round(4)
+        LOG.info("%s: %s", name, dict(zip(ds["gait"].values, values, strict=True)))
+    LOG.info(
+        "plateau angles [deg]: %s",
+        {
+            str(g): (
+                float(ds["plateau_alpha_min"].sel(gait=g)),
+                float(ds["plateau_alpha_max"].sel(gait=g)),
+            )
+            for g in ds["gait"].values
+        },
+    )
+    write_netcdf(ds, smk.output[0])
+
+
+def study(smk) -> None:
+    ds = collect_energy_study(list(smk.input.summaries))
+    LOG.info("energies %s J", ds["energy"].values.tolist())
+    for key, value in coexistence_summary(ds).items():
+        LOG.info("%s: %s", key, value)
+    write_netcdf(ds, smk.output.study)
+    expected = {Path(path).resolve() for path in smk.output.figures}
+    folder = Path(smk.output.figures[0]).parent
+    written = {Path(path).resolve() for path in write_energy_figures(ds, folder)}
+    LOG.info("wrote %s", sorted(str(path) for path in written))
+    missing = expected - written
+    if missing:
+        raise RuntimeError(f"write_energy_figures did not write {sorted(str(p) for p in missing)}")
+
+
+run({"energy_summary": summary, "energy_study": study}[snakemake.rule], snakemake)  # noqa: F821

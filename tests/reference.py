@@ -668,7 +668,7 @@ def reference_step(
     rho2 = float(r_hat**2 + vy_hat**2)
     res.margin = abs(p.L - math.sqrt(rho2))
     res.margin_reason = "distance to the disk boundary"
-    if rho2 > p.L**2:
+    if rho2 > p.L**2 or r <= 0.0:  # off the disk, or the body at/below the ground (soft legs)
         return res
     if r >= p.r0:
         res.outcome = CODE["outside_stance_domain"]

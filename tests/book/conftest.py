@@ -64,14 +64,15 @@ def book_results_dir(request: pytest.FixtureRequest, tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def book_html(book_build: ModuleType, book_results_dir: Path, tmp_path_factory) -> Path:
+def book_html(book_build: ModuleType, request: pytest.FixtureRequest, tmp_path_factory) -> Path:
     """HTML folder of the built book (it holds ``index.html``)."""
     given = os.environ.get("SLIPGAIT_BOOK_HTML")
     if given:
         html = Path(given)
         assert (html / "index.html").is_file(), f"SLIPGAIT_BOOK_HTML={html} has no index.html"
         return html
-    return book_build.build_book(book_results_dir, tmp_path_factory.mktemp("book"))
+    results = request.getfixturevalue("book_results_dir")  # only needed to build
+    return book_build.build_book(results, tmp_path_factory.mktemp("book"))
 
 
 @pytest.fixture(scope="session")

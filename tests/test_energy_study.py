@@ -1,0 +1,425 @@
+"""Tests of the energy study: synthetic regions with known answers and a small real sweep."""
+
+from __future__ import annotations
+
+import math
+from types import MappingProxyType
+
+import numpy as np
+import pytest
+import xarray as xr
+from scipy.integrate import quad
+
+import slipgait
+from slipgait import attrs, energy_study
+from slipgait.attrs import GAIT_DIM, PAIR_DIM
+from slipgait.mesh import disk_mesh
+
+
+@pytest.fixture
+def registered(monkeypatch):
+    """The energy-study CF entries in the registry, as the datasets of the study need them.
+
+    The contract that slipgait.attrs holds exactly these entries is checked, without this
+    fixture, by test_registry_holds_the_energy_study_entries.
+    """
+    table = {
+        **attrs.VARIABLE_ATTRS,
+        **{k: MappingProxyType(dict(v)) for k, v in energy_study.ENERGY_STUDY_ATTRS.items()},
+    }
+    monkeypatch.setattr(attrs, "VARIABLE_ATTRS", MappingProxyType(table))
+
+
+def test_registry_holds_the_energy_study_entries():
+    missing = [n for n in energy_study.ENERGY_STUDY_ATTRS if n not in attrs.VARIABLE_ATTRS]
+    assert not missing, (
+        "slipgait.attrs.VARIABLE_ATTRS lacks the energy-study entries "
+        f"{missing}: copy them from slipgait.energy_study.ENERGY_STUDY_ATTRS"
+    )
+    for name, entry in energy_study.ENERGY_STUDY_ATTRS.items():
+        assert attrs.cf_attrs(name) == dict(entry), name
+
+
+def test_every_entry_has_units_or_flags():
+    for name, entry in energy_study.ENERGY_STUDY_ATTRS.items():
+        assert entry["long_name"], name
+        assert ("units" in entry) != ("flag_values" in entry), name
+
+
+# ---------------------------------------------------------------------------------------------
+# synthetic inputs
+
+
+def _square_mesh() -> xr.Dataset:
+    """Unit square, two triangles sharing the diagonal 0-2: weights 1/3, 1/6, 1/3, 1/6."""
+    return xr.Dataset(
+        {"triangles": (("triangle", "corner"), np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int32))},
+        coords={
+            "r_hat": ("point", np.array([0.0, 1.0, 1.0, 0.0])),
+            "vy_hat": ("point", np.array([0.0, 0.0, 1.0, 1.0])),
+        },
+    )
+
+
+def _regions(
+    steps: dict[str, list[int]],
+    viability: dict[str, list[float]],
+    alpha_to_stable: dict[str, list[float]],
+    transition: dict[str, list[float]],
+    mesh: xr.Dataset,
+    max_steps: int = 25,
+) -> xr.Dataset:
+    n = mesh.sizes["point"]
+    nan_g = {g: [np.nan] * n for g in GAIT_DIM}
+    return xr.Dataset(
+        {
+            "steps": (("gait", "point"), np.array([steps.get(g, [0] * n) for g in GAIT_DIM])),
+            "viability": (
+                ("gait", "point"),
+                np.array([viability.get(g, nan_g[g]) for g in GAIT_DIM], dtype=float),
+            ),
+            "alpha_to_stable": (
+                ("gait", "point"),
+                np.array([alpha_to_stable.get(g, nan_g[g]) for g in GAIT_DIM], dtype=float),
+            ),
+            "transition_alpha": (
+                ("pair", "point"),
+                np.array([transition.get(p, [np.nan] * n) for p in PAIR_DIM], dtype=float),
+            ),
+        },
+        coords={
+            "gait": ("gait", list(GAIT_DIM)),
+            "pair": ("pair", list(PAIR_DIM)),
+            "r_hat": ("point", mesh["r_hat"].values),
+            "vy_hat": ("point", mesh["vy_hat"].values),
+        },
+        attrs={"max_steps": np.int32(max_steps)},
+    )
+
+
+def test_vertex_areas_of_two_triangles():
+    w = energy_study.vertex_areas(_square_mesh())
+    np.testing.assert_allclose(w, [1 / 3, 1 / 6, 1 / 3, 1 / 6], rtol=0, atol=1e-15)
+
+
+def test_vertex_areas_integrate_linear_fields_on_the_disk():
+    p = slipgait.Params()
+    mesh = disk_mesh(p, 400)
+    w = energy_study.vertex_areas(mesh)
+    # the meshed polygon is inscribed in the circle: its area is just below pi L^2
+    n_b = int(mesh.attrs["n_boundary"])
+    polygon = 0.5 * n_b * p.L**2 * math.sin(2.0 * math.pi / n_b)
+    assert w.sum() == pytest.approx(polygon, rel=1e-12)
+    # the lumped weights integrate a linear field exactly: x over a symmetric polygon is 0
+    x = mesh["r_hat"].values
+    assert abs(np.sum(w * x)) < 1e-12 * p.L * w.sum()
+
+
+def test_vertex_areas_rejects_bad_triangles():
+    mesh = _square_mesh()
+    mesh["triangles"].values[0, 0] = 7
+    with pytest.raises(ValueError, match="vertex index"):
+        energy_study.vertex_areas(mesh)
+
+
+def test_region_sizes_of_known_regions():
+    mesh = _square_mesh()
+    nan = np.nan
+    regions = _regions(
+        steps={"R": [25, 0, 0, 0], "W": [1, 25, 3, 0], "GR": [0, 0, 0, 0]},
+        viability={"R": [2.0, 1.9, nan, 5.0], "W": [nan, nan, nan, nan]},
+        alpha_to_stable={"W": [70.0, nan, 71.0, nan]},
+        transition={"W->R": [nan, 60.0, nan, 80.0], "GR->W": [61.0, nan, nan, nan]},
+        mesh=mesh,
+    )
+    sizes = energy_study.region_sizes(regions, mesh)
+    assert sizes["frac_finite_stable"] == pytest.approx({"R": 1 / 3, "W": 1 / 6, "GR": 0.0})
+    assert sizes["frac_at_least_one_step"] == pytest.approx({"R": 1 / 3, "W": 5 / 6, "GR": 0.0})
+    # V(2 degree) includes the threshold (2.0) and excludes 1.9 and NaN
+    assert sizes["frac_viable_2deg"] == pytest.approx({"R": 1 / 3 + 1 / 6, "W": 0.0, "GR": 0.0})
+    assert sizes["frac_one_step_to_stable"] == pytest.approx({"R": 0.0, "W": 2 / 3, "GR": 0.0})
+    # area-weighted mean over the vertices with at least one step
+    assert sizes["mean_steps"]["R"] == pytest.approx(25.0)
+    assert sizes["mean_steps"]["W"] == pytest.approx((1 / 3 * 1 + 1 / 6 * 25 + 1 / 3 * 3) / (5 / 6))
+    assert math.isnan(sizes["mean_steps"]["GR"])
+    assert sizes["frac_transition"] == pytest.approx(
+        {"R->GR": 0.0, "GR->W": 1 / 3, "W->GR": 0.0, "W->R": 1 / 3}
+    )
+    assert sizes["n_transition_points"] == {"R->GR": 0, "GR->W": 1, "W->GR": 0, "W->R": 2}
+
+
+def test_region_sizes_cap_argument_overrides_the_attribute():
+    mesh = _square_mesh()
+    regions = _regions({"W": [3, 2, 3, 0]}, {}, {}, {}, mesh, max_steps=25)
+    assert energy_study.region_sizes(regions, mesh)["frac_finite_stable"]["W"] == 0.0
+    sizes = energy_study.region_sizes(regions, mesh, max_steps=3)
+    assert sizes["frac_finite_stable"]["W"] == pytest.approx(2 / 3)
+
+
+def test_region_sizes_of_half_the_disk():
+    p = slipgait.Params()
+    mesh = disk_mesh(p, 2000)
+    left = (mesh["r_hat"].values < 0.0).astype(int) * 25
+    regions = _regions({"W": left}, {}, {}, {}, mesh)
+    frac = energy_study.region_sizes(regions, mesh)["frac_finite_stable"]["W"]
+    # the indicator's interpolant is exact except in the triangles across the diameter
+    assert frac == pytest.approx(0.5, abs=0.02)
+
+
+def test_region_sizes_rejects_mismatched_inputs():
+    mesh = _square_mesh()
+    regions = _regions({}, {}, {}, {}, mesh).drop_vars("transition_alpha")
+    with pytest.raises(ValueError, match="transition_alpha"):
+        energy_study.region_sizes(regions, mesh)
+    regions = _regions({}, {}, {}, {}, mesh).assign_coords(r_hat=("point", [0.0, 1, 1, 0.5]))
+    with pytest.raises(ValueError, match="r_hat"):
+        energy_study.region_sizes(regions, mesh)
+    regions = _regions({}, {}, {}, {}, mesh).drop_attrs()
+    with pytest.raises(ValueError, match="max_steps"):
+        energy_study.region_sizes(regions, mesh)
+
+
+@pytest.mark.parametrize("d_over_l", [-1.5, -1.0, -0.6, 0.0, 0.3, 0.607, 1.0, 2.0])
+def test_disk_fraction_below_matches_quadrature(d_over_l):
+    L = 0.0862
+    d = d_over_l * L
+    upper = min(max(d, -L), L)
+    area, _ = quad(lambda x: 2.0 * math.sqrt(max(L * L - x * x, 0.0)), -L, upper)
+    expected = area / (math.pi * L * L)
+    assert energy_study.disk_fraction_below(L, d) == pytest.approx(expected, abs=1e-10)
+
+
+def test_disk_fraction_below_rejects_bad_radius():
+    with pytest.raises(ValueError, match="radius"):
+        energy_study.disk_fraction_below(0.0, 0.1)
+
+
+def test_angle_range():
+    alphas = np.array([55.0, 60.0, 65.0, 70.0, 75.0])
+    assert energy_study.angle_range(alphas, [0, 1, 0, 1, 0]) == (60.0, 70.0, 10.0)
+    assert energy_study.angle_range(alphas, [0, 0, 1, 0, 0]) == (65.0, 65.0, 0.0)
+    assert all(math.isnan(v) for v in energy_study.angle_range(alphas, np.zeros(5, bool)))
+    with pytest.raises(ValueError, match="shape"):
+        energy_study.angle_range(alphas, [1, 0])
+
+
+def test_self_stable_angles_any_branch_counts():
+    alphas = np.array([60.0, 65.0, 70.0, 75.0])
+    stable = np.zeros((3, 4, 2))  # gait, alpha, branch
+    stable[1, 1, 0] = 1  # W stable at 65 on branch 0
+    stable[1, 3, 1] = 1  # W stable at 75 on branch 1
+    stable[0, 2, :] = np.nan  # R: no fixed point found at 70
+    stable[2, 0, 1] = 1  # GR stable at 60
+    fp = xr.Dataset(
+        {"stable": (("gait", "alpha", "branch"), stable)},
+        coords={"gait": ("gait", ["R", "W", "GR"]), "alpha": ("alpha", alphas)},
+    )
+    got_alphas, flags = energy_study.self_stable_angles(fp)
+    np.testing.assert_array_equal(got_alphas, alphas)
+    np.testing.assert_array_equal(
+        flags, [[False] * 4, [False, True, False, True], [True, False, False, False]]
+    )
+    # a dataset with the gaits in another order gives the same result
+    _, flags2 = energy_study.self_stable_angles(fp.isel(gait=[2, 0, 1]))
+    np.testing.assert_array_equal(flags2, flags)
+    with pytest.raises(ValueError, match="stable"):
+        energy_study.self_stable_angles(fp.drop_vars("stable"))
+
+
+# ---------------------------------------------------------------------------------------------
+# summaries and the study, synthetic
+
+
+def _synthetic_summary(energy: float, w_steps: list[int], w_r_transition: bool, fixed=None):
+    """Summary on the square mesh; no vertex reaches the cap, so nothing is simulated."""
+    p = slipgait.Params(energy=energy)
+    tol = slipgait.Tolerances()
+    mesh = _square_mesh()
+    mesh.attrs["energy"] = energy
+    nan = np.nan
+    regions = _regions(
+        {"W": w_steps},
+        {},
+        {},
+        {"W->R": [60.0, nan, nan, nan] if w_r_transition else [nan] * 4},
+        mesh,
+        max_steps=25,
+    )
+    maps = xr.Dataset(
+        coords={
+            "alpha": ("alpha", np.array([60.0, 70.0])),
+            "r": ("point", np.array([0.95, 0.97, 0.99, 0.96])),
+            "vy": ("point", np.zeros(4)),
+        }
+    )
+    return energy_study.summarize_energy(regions, mesh, maps, p, tol, fixed_points=fixed)
+
+
+def test_summary_without_plateau_or_fixed_points(registered):
+    s = _synthetic_summary(820.0, [3, 0, 1, 0], True)
+    assert float(s["energy"]) == 820.0
+    assert int(s["has_fixed_points"]) == 0
+    assert s["plateau"].dims == ("gait", "alpha") and not s["plateau"].values.any()
+    assert np.isnan(s["plateau_alpha_min"].values).all()
+    assert np.isnan(s["self_stable_alpha_width"].values).all()
+    assert float(s["frac_at_least_one_step"].sel(gait="W")) == pytest.approx(2 / 3)
+    assert int(s["n_transition_points"].sel(pair="W->R")) == 1
+    p = slipgait.Params(energy=820.0)
+    assert float(s["L"]) == pytest.approx(p.L)
+    assert float(s["frac_stance_domain"]) == pytest.approx(
+        energy_study.disk_fraction_below(p.L, p.m * p.g / p.k)
+    )
+    assert s["frac_finite_stable"].attrs["units"] == "1"
+    assert s.attrs["param_energy"] == 820.0 and int(s.attrs["max_steps"]) == 25
+
+
+def test_summary_rejects_inputs_of_another_energy(registered):
+    p = slipgait.Params(energy=820.0)
+    mesh = _square_mesh()
+    mesh.attrs["energy"] = 840.0
+    regions = _regions({}, {}, {}, {}, mesh)
+    maps = xr.Dataset(
+        coords={
+            "alpha": ("alpha", [60.0]),
+            "r": ("point", np.ones(4) * 0.95),
+            "vy": ("point", np.zeros(4)),
+        }
+    )
+    with pytest.raises(ValueError, match="mesh is at E = 840"):
+        energy_study.summarize_energy(regions, mesh, maps, p, slipgait.Tolerances())
+
+
+def test_summary_takes_stable_angles_from_fixed_points(registered):
+    fp = xr.Dataset(
+        {"stable": (("gait", "alpha"), np.array([[0, 0, 0], [0, 1, 1], [0, 0, 0]], np.int8))},
+        coords={"gait": ("gait", list(GAIT_DIM)), "alpha": ("alpha", [66.0, 68.0, 70.0])},
+    )
+    s = _synthetic_summary(820.0, [0, 0, 0, 0], False, fixed=fp)
+    assert int(s["has_fixed_points"]) == 1
+    assert float(s["self_stable_alpha_min"].sel(gait="W")) == 68.0
+    assert float(s["self_stable_alpha_max"].sel(gait="W")) == 70.0
+    assert float(s["self_stable_alpha_width"].sel(gait="W")) == 2.0
+    assert np.isnan(float(s["self_stable_alpha_min"].sel(gait="R")))
+
+
+def test_collect_sorts_energies_and_checks_settings(registered, tmp_path):
+    a = _synthetic_summary(840.0, [24, 0, 0, 0], False)
+    b = _synthetic_summary(800.0, [0, 0, 0, 0], True)
+    path = tmp_path / "E840_summary.nc"
+    slipgait.io.write_netcdf(a, path)
+    study = energy_study.collect_energy_study([path, b])
+    np.testing.assert_array_equal(study["energy"].values, [800.0, 840.0])
+    assert study["frac_finite_stable"].dims == ("energy", "gait")
+    assert study["plateau"].dims == ("energy", "gait", "alpha")
+    np.testing.assert_allclose(study["frac_at_least_one_step"].sel(gait="W").values, [0.0, 1 / 3])
+    np.testing.assert_array_equal(study["n_transition_points"].sel(pair="W->R").values, [1, 0])
+    assert study["energy"].attrs["units"] == "J"
+    assert "param_energy" not in study.attrs and study.attrs["param_m"] == 80.0
+    assert int(study.attrs["max_steps"]) == 25
+    with pytest.raises(ValueError, match="more than once"):
+        energy_study.collect_energy_study([a, a])
+    with pytest.raises(ValueError, match="no energy summaries"):
+        energy_study.collect_energy_study([])
+    other = a.copy()
+    other.attrs = {**a.attrs, "param_k": 20000.0}
+    with pytest.raises(ValueError, match="param_k"):
+        energy_study.collect_energy_study([b, other])
+    other = a.copy()
+    other.attrs = {**a.attrs, "max_steps": np.int32(10)}
+    with pytest.raises(ValueError, match="max_steps"):
+        energy_study.collect_energy_study([b, other])
+    shifted = a.assign_coords(alpha=a["alpha"].values + 1.0)
+    with pytest.raises(ValueError, match="alpha"):
+        energy_study.collect_energy_study([b, shifted])
+
+
+def _study(**variables) -> xr.Dataset:
+    energies = [780.0, 800.0, 820.0]
+    n = len(energies)
+    data = {
+        "frac_finite_stable": (("energy", "gait"), np.zeros((n, 3))),
+        "self_stable_alpha_min": (("energy", "gait"), np.full((n, 3), np.nan)),
+        "has_fixed_points": ("energy", np.zeros(n, np.int8)),
+        "n_transition_points": (("energy", "pair"), np.zeros((n, 4), np.int32)),
+    }
+    for name, values in variables.items():
+        data[name] = (data[name][0], np.asarray(values))
+    return xr.Dataset(
+        data,
+        coords={"energy": energies, "gait": list(GAIT_DIM), "pair": list(PAIR_DIM)},
+    )
+
+
+def test_coexistence_summary_of_known_study():
+    study = _study(
+        # gaits R, W, GR per energy
+        frac_finite_stable=[[0.0, 0.2, 0.0], [0.1, 0.3, 0.0], [0.2, 0.0, 0.1]],
+        self_stable_alpha_min=[[70.0, 68.0, np.nan], [71.0, 69.0, 60.0], [72.0, np.nan, 61.0]],
+        has_fixed_points=[0, 1, 1],
+        # pairs R->GR, GR->W, W->GR, W->R per energy
+        n_transition_points=[[0, 3, 0, 5], [2, 1, 0, 0], [4, 0, 0, 1]],
+    )
+    out = energy_study.coexistence_summary(study)
+    assert out["energies"] == [780.0, 800.0, 820.0]
+    assert out["plateau"] == {"R": [800.0, 820.0], "W": [780.0, 800.0], "GR": [820.0]}
+    assert out["coexist_plateau"] == [800.0]
+    # 780 J has numbers but no fixed-points dataset: they do not count
+    assert out["fixed_points_energies"] == [800.0, 820.0]
+    assert out["self_stable"] == {"R": [800.0, 820.0], "W": [800.0], "GR": [800.0, 820.0]}
+    assert out["coexist_self_stable"] == [800.0]
+    assert out["walk_to_run"] == [780.0, 820.0]
+    assert out["run_to_walk"] == [800.0]
+    assert out["transition"]["GR->W"] == [780.0, 800.0]
+
+
+def test_coexistence_summary_needs_the_variables():
+    with pytest.raises(ValueError, match="n_transition_points"):
+        energy_study.coexistence_summary(_study().drop_vars("n_transition_points"))
+
+
+# ---------------------------------------------------------------------------------------------
+# a small real sweep
+
+
+@pytest.fixture(scope="module")
+def real_energy():
+    from slipgait.datasets import sweep_maps
+    from slipgait.regions import compute_regions
+
+    p = slipgait.Params(energy=820.0)
+    tol = slipgait.Tolerances()
+    mesh = disk_mesh(p, 150)
+    maps = sweep_maps(mesh, np.linspace(58.0, 88.0, 11), p, tol, threads=1)
+    regions = compute_regions(maps, mesh, p, tol, max_steps=4, threads=1)
+    return p, tol, mesh, maps, regions
+
+
+def test_plateau_angles_equal_brute_force(real_energy):
+    p, tol, mesh, maps, regions = real_energy
+    flags = energy_study.plateau_angles(regions, maps, p, tol, first_batch=1)
+    alphas = maps["alpha"].values
+    r, vy = mesh["r"].values, mesh["vy"].values
+    for g, gait in enumerate(GAIT_DIM):
+        counts = slipgait.constant_alpha_steps(gait, r, vy, alphas, 4, p, tol)
+        np.testing.assert_array_equal(flags[g], (counts >= 4).any(axis=1), err_msg=gait)
+        # a gait has plateau angles iff it has plateau vertices
+        assert flags[g].any() == bool((regions["steps"].sel(gait=gait) >= 4).any())
+    assert flags.any(), "the check needs at least one gait with a plateau"
+
+
+def test_real_summary_and_study(real_energy, registered, tmp_path):
+    p, tol, mesh, maps, regions = real_energy
+    s = energy_study.summarize_energy(regions, mesh, maps, p, tol, threads=1)
+    steps = regions["steps"].transpose("gait", "point").values
+    w = energy_study.vertex_areas(mesh)
+    for g, gait in enumerate(GAIT_DIM):
+        expected = w[steps[g] >= 4].sum() / w.sum()
+        assert float(s["frac_finite_stable"].sel(gait=gait)) == pytest.approx(expected)
+        on = s["plateau"].sel(gait=gait).values == 1
+        if on.any():
+            assert float(s["plateau_alpha_min"].sel(gait=gait)) == maps["alpha"].values[on][0]
+    study = energy_study.collect_energy_study([s])
+    assert study.sizes["energy"] == 1
+    written = energy_study.write_energy_figures(study, tmp_path / "figures")
+    assert [f.name for f in written] == list(energy_study.ENERGY_STUDY_FIGURES)
+    assert all(f.stat().st_size > 10_000 for f in written)

@@ -64,6 +64,24 @@ def guards(u, p, out):
 
 
 @njit(cache=True)
+def guard_rates(u, f, p, out):
+    """Time derivative of every guard at ``u``, where ``f = rhs(u)``, into ``out``."""
+    r, theta, rdot, thetadot = u[0], u[1], u[2], u[3]
+    s = np.sin(theta)
+    c = np.cos(theta)
+    x_to = p[P_FEET_DISTANCE]
+    out[BACK_LIFTOFF] = (r * rdot - x_to * (rdot * c - r * thetadot * s)) / back_leg_length(
+        r, theta, x_to
+    )
+    out[FRONT_LIFTOFF] = rdot
+    out[SECTION] = thetadot
+    out[GROUND] = rdot * s + r * thetadot * c
+    out[BACKWARDS] = (
+        -f[2] * c + 2.0 * rdot * thetadot * s + r * f[3] * s + r * thetadot * thetadot * c
+    )
+
+
+@njit(cache=True)
 def event_allowed(index, u, p):
     """Double stance guards carry no extra condition."""
     return True

@@ -41,6 +41,13 @@ def guards(u, p, out):
 
 
 @njit(cache=True)
+def guard_rates(u, f, p, out):
+    """Time derivative of every flight guard at ``u`` into ``out`` [m/s]."""
+    out[TOUCHDOWN] = u[3]
+    out[GROUND] = u[3]
+
+
+@njit(cache=True)
 def event_allowed(index, u, p):
     """Flight guards carry no extra condition."""
     return True

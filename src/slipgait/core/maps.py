@@ -67,7 +67,14 @@ from .outcomes import (
     TIME_LIMIT,
     WRONG_GAIT,
 )
-from .rk import EVENT, SEGMENT_SIZE, dense_eval, integrate_chart, load_segment, locate_event
+from .rk import (
+    EVENT,
+    SEGMENT_SIZE,
+    crossing_in_step,
+    dense_eval,
+    integrate_chart,
+    load_segment,
+)
 from .rk import TIME_LIMIT as RK_TIME_LIMIT
 
 HALF_PI = 0.5 * np.pi
@@ -606,22 +613,29 @@ def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td):
         if k + 1 < n_seg:
             r_hi = segments[k + 1, 2]
             th_hi = segments[k + 1, 3]
+            rd_hi = segments[k + 1, 4]
+            thd_hi = segments[k + 1, 5]
             frac_hi = 1.0
         else:
             r_hi = u_end[0]
             th_hi = u_end[1]
+            rd_hi = u_end[2]
+            thd_hi = u_end[3]
             frac_hi = min(max((t_end - t_old) / h, 0.0), 1.0)
         g_hi = r_hi * np.sin(th_hi) - height
-        if not (g_lo > 0.0 and g_hi <= 0.0):
-            continue
+        # rate of the guard (the body's vertical speed) depends on the state only
+        rate_lo = y_old[2] * np.sin(y_old[1]) + y_old[0] * y_old[3] * np.cos(y_old[1])
+        rate_hi = rd_hi * np.sin(th_hi) + r_hi * thd_hi * np.cos(th_hi)
         xtol = 1e-15 / h if h > 0.0 else 1e-15
-        frac = locate_event(
+        frac = crossing_in_step(
             CHART_SINGLE_STANCE,
             single_stance.SWING_TOUCHDOWN,
-            0.0,
+            -1,
             frac_hi,
             g_lo,
             g_hi,
+            rate_lo,
+            rate_hi,
             y_old,
             F,
             p,
@@ -629,6 +643,8 @@ def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td):
             gtmp,
             xtol,
         )
+        if frac < 0.0:
+            continue
         dense_eval(frac, y_old, F, u_td)
         if u_td[1] > HALF_PI:
             return True, t_old + frac * h

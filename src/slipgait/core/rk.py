@@ -69,6 +69,17 @@ def chart_guards(chart, u, p, out):
 
 
 @njit(cache=True)
+def chart_guard_rates(chart, u, f, p, out):
+    """Time derivatives of the guards of ``chart`` at ``u`` (``f = rhs(u)``) into ``out``."""
+    if chart == CHART_SINGLE_STANCE:
+        single_stance.guard_rates(u, f, p, out)
+    elif chart == CHART_DOUBLE_STANCE:
+        double_stance.guard_rates(u, f, p, out)
+    else:
+        flight.guard_rates(u, f, p, out)
+
+
+@njit(cache=True)
 def chart_event_allowed(chart, index, u, p):
     """Extra condition under which guard ``index`` of ``chart`` may fire at ``u``."""
     if chart == CHART_SINGLE_STANCE:
@@ -193,20 +204,31 @@ def load_segment(row, y_old, F):
     return row[0], row[1]
 
 
+GUARD_VALUE = 0
+GUARD_RATE = 1
+
+
 @njit(cache=True)
-def guard_on_dense(chart, index, theta, y_old, F, p, ytmp, gtmp):
+def guard_on_dense(chart, index, what, theta, y_old, F, p, ytmp, gtmp):
+    """Guard ``index`` (``what = GUARD_VALUE``) or its rate (``GUARD_RATE``) at a step fraction."""
     dense_eval(theta, y_old, F, ytmp)
-    chart_guards(chart, ytmp, p, gtmp)
+    if what == GUARD_RATE:
+        f = np.empty(N_STATE)
+        chart_rhs(chart, ytmp, p, f)
+        chart_guard_rates(chart, ytmp, f, p, gtmp)
+    else:
+        chart_guards(chart, ytmp, p, gtmp)
     return gtmp[index]
 
 
 @njit(cache=True)
-def locate_event(chart, index, lo, hi, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol):
+def locate_event(chart, index, lo, hi, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol, what=0):
     """Brent's method for the zero of guard ``index`` on the dense output.
 
     ``g_lo`` and ``g_hi`` are the guard values at the step fractions ``lo`` and
     ``hi``, of opposite signs (or ``g_hi == 0``). Returns the step fraction in
-    [lo, hi] of the crossing, accurate to ``xtol``.
+    [lo, hi] of the crossing, accurate to ``xtol``. With ``what = GUARD_RATE``
+    the zero of the guard's time derivative is found instead (an extremum).
     """
     a = lo
     b = hi
@@ -266,8 +288,39 @@ def locate_event(chart, index, lo, hi, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol
             b += tol
         else:
             b -= tol
-        fb = guard_on_dense(chart, index, b, y_old, F, p, ytmp, gtmp)
+        fb = guard_on_dense(chart, index, what, b, y_old, F, p, ytmp, gtmp)
     return min(max(b, lo), hi)
+
+
+@njit(cache=True)
+def crossing_in_step(
+    chart, index, direction, hi, g_lo, g_hi, rate_lo, rate_hi, y_old, F, p, ytmp, gtmp, xtol
+):
+    """Step fraction in [0, hi] where guard ``index`` first crosses zero in ``direction``.
+
+    A sign change between the ends is located directly. Without one, the guard
+    may still have crossed and come back inside the step: when its rate points
+    towards zero at the start and away at the end, the extremum between is
+    located on the dense output and, if it lies past zero, the crossing before
+    it. Returns -1.0 when the guard does not fire in the step.
+    """
+    if direction > 0:
+        if g_lo < 0.0 and g_hi >= 0.0:
+            return locate_event(chart, index, 0.0, hi, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol)
+        excursion = g_lo < 0.0 and g_hi < 0.0 and rate_lo > 0.0 and rate_hi < 0.0
+    else:
+        if g_lo > 0.0 and g_hi <= 0.0:
+            return locate_event(chart, index, 0.0, hi, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol)
+        excursion = g_lo > 0.0 and g_hi > 0.0 and rate_lo < 0.0 and rate_hi > 0.0
+    if not excursion:
+        return -1.0
+    peak = locate_event(
+        chart, index, 0.0, hi, rate_lo, rate_hi, y_old, F, p, ytmp, gtmp, xtol, GUARD_RATE
+    )
+    g_peak = guard_on_dense(chart, index, GUARD_VALUE, peak, y_old, F, p, ytmp, gtmp)
+    if (direction > 0 and g_peak >= 0.0) or (direction < 0 and g_peak <= 0.0):
+        return locate_event(chart, index, 0.0, peak, g_lo, g_peak, y_old, F, p, ytmp, gtmp, xtol)
+    return -1.0
 
 
 @njit(cache=True)
@@ -330,6 +383,8 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt, segmen
     scale = np.empty(n)
     g_old = np.empty(MAX_GUARDS)
     g_new = np.empty(MAX_GUARDS)
+    rate_old = np.empty(MAX_GUARDS)
+    rate_new = np.empty(MAX_GUARDS)
     gtmp = np.empty(MAX_GUARDS)
     err5 = np.empty(n)
     err3 = np.empty(n)
@@ -338,6 +393,7 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt, segmen
         y[i] = u0[i]
     chart_guards(chart, y, p, g_old)
     chart_rhs(chart, y, p, K[0])
+    chart_guard_rates(chart, y, K[0], p, rate_old)
 
     recording = segments.shape[0] > 0
     n_segments = 0
@@ -413,26 +469,29 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt, segmen
         n_steps += 1
         t_new = t + h
         chart_guards(chart, y_new, p, g_new)
+        chart_guard_rates(chart, y_new, f_new, p, rate_new)
         # earliest active guard crossing in this step
         have_dense = False
         best = -1
         best_theta = 2.0
+        xtol = 1e-15 / h if h > 0.0 else 1e-15
         for gi in range(n_guards):
             if not active[gi]:
                 continue
-            if directions[gi] > 0:
-                crossed = g_old[gi] < 0.0 and g_new[gi] >= 0.0
+            d = directions[gi]
+            go, gn, ro, rn = g_old[gi], g_new[gi], rate_old[gi], rate_new[gi]
+            if d > 0:
+                candidate = go < 0.0 and (gn >= 0.0 or (ro > 0.0 and rn < 0.0))
             else:
-                crossed = g_old[gi] > 0.0 and g_new[gi] <= 0.0
-            if not crossed:
+                candidate = go > 0.0 and (gn <= 0.0 or (ro < 0.0 and rn > 0.0))
+            if not candidate:
                 continue
             if not have_dense:
                 dense_coefficients(chart, t, h, y, y_new, f_new, K, p, F, ytmp)
                 have_dense = True
-            xtol = 1e-15 / h if h > 0.0 else 1e-15
-            theta = locate_event(
-                chart, gi, 0.0, 1.0, g_old[gi], g_new[gi], y, F, p, ytmp, gtmp, xtol
-            )
+            theta = crossing_in_step(chart, gi, d, 1.0, go, gn, ro, rn, y, F, p, ytmp, gtmp, xtol)
+            if theta < 0.0:
+                continue
             dense_eval(theta, y, F, ytmp)
             if not chart_event_allowed(chart, gi, ytmp, p):
                 continue
@@ -476,6 +535,7 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt, segmen
             K[0, i] = f_new[i]
         for gi in range(n_guards):
             g_old[gi] = g_new[gi]
+            rate_old[gi] = rate_new[gi]
         t = t_new
         if t >= t_max:
             for i in range(n):

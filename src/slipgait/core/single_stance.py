@@ -6,7 +6,8 @@ horizontal growing clockwise, the mass at ``(-r cos theta, r sin theta)``
 relative to the foot (paper eq. 5).
 
 Every chart module exposes the same kernel signatures:
-``rhs(u, p, out)``, ``guards(u, p, out)``, ``event_allowed(index, u, p)``,
+``rhs(u, p, out)``, ``guards(u, p, out)``, ``guard_rates(u, f, p, out)`` (the
+guards' time derivatives, ``f = rhs(u)``), ``event_allowed(index, u, p)``,
 ``energy(u, p)`` and ``to_cartesian(u, p, out)``, with ``p`` the chart
 parameter vector of :mod:`slipgait.core.layout`.
 """
@@ -53,6 +54,22 @@ def guards(u, p, out):
     out[GROUND] = r * s
     out[BACKWARDS] = -rdot * c + r * thetadot * s
     out[SWING_TOUCHDOWN] = r * s - p[P_REST_LENGTH] * p[P_SIN_ALPHA]
+
+
+@njit(cache=True)
+def guard_rates(u, f, p, out):
+    """Time derivative of every guard at ``u``, where ``f = rhs(u)``, into ``out``."""
+    r, theta, rdot, thetadot = u[0], u[1], u[2], u[3]
+    s = np.sin(theta)
+    c = np.cos(theta)
+    height_rate = rdot * s + r * thetadot * c
+    out[LIFTOFF] = rdot
+    out[SECTION] = thetadot
+    out[GROUND] = height_rate
+    out[BACKWARDS] = (
+        -f[2] * c + 2.0 * rdot * thetadot * s + r * f[3] * s + r * thetadot * thetadot * c
+    )
+    out[SWING_TOUCHDOWN] = height_rate
 
 
 @njit(cache=True)

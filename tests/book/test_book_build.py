@@ -266,6 +266,9 @@ def test_mathjax_is_served_by_the_book(book_html: Path, built_pages: list[Path])
         assert target.is_file()
     fonts = book_html / "_static" / "mathjax" / "output" / "chtml" / "fonts" / "woff-v2"
     assert len(list(fonts.glob("*.woff"))) > 10
+    # Self-contained: copies, not links into book/_vendor.
+    links = [p for p in (book_html / "_static").rglob("*") if p.is_symlink()]
+    assert not links, f"symbolic links in the HTML: {links[:5]}"
 
 
 def test_my_pages_have_their_content(book_html: Path) -> None:

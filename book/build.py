@@ -21,6 +21,12 @@ Usage::
 
 The exit status is non-zero when any step fails, including any Sphinx warning or a
 notebook cell that raises.
+
+Adding a chapter: write ``notebooks/<name>.md`` as a MyST markdown notebook (jupytext header
+with ``format_name: myst`` and the ``python3`` kernelspec, cells in ``{code-cell} ipython3``
+fences) that reads its data from ``os.environ["SLIPGAIT_RESULTS"]``, and list it as
+``- file: notebooks/<name>`` in ``book/_toc.yml`` (the eleven planned chapters are listed
+already). A notebook missing from the TOC stops the build with a message naming it.
 """
 
 from __future__ import annotations

@@ -194,13 +194,23 @@ def test_disk_fraction_below_rejects_bad_radius():
         energy_study.disk_fraction_below(0.0, 0.1)
 
 
-def test_angle_range():
-    alphas = np.array([55.0, 60.0, 65.0, 70.0, 75.0])
-    assert energy_study.angle_range(alphas, [0, 1, 0, 1, 0]) == (60.0, 70.0, 10.0)
-    assert energy_study.angle_range(alphas, [0, 0, 1, 0, 0]) == (65.0, 65.0, 0.0)
-    assert all(math.isnan(v) for v in energy_study.angle_range(alphas, np.zeros(5, bool)))
+def test_flagged_intervals_and_angle_range():
+    alphas = np.array([55.0, 60.0, 65.0, 70.0, 75.0, 80.0])
+    runs = energy_study.flagged_intervals(alphas, [1, 1, 0, 1, 0, 1])
+    assert runs == [(55.0, 60.0), (70.0, 70.0), (80.0, 80.0)]
+    # isolated angles have no length, as the regions' viability windows
+    assert energy_study.angle_range(runs) == (55.0, 80.0, 5.0)
+    whole = energy_study.flagged_intervals(alphas, np.ones(6, bool))
+    assert energy_study.angle_range(whole) == (55.0, 80.0, 25.0)
+    assert energy_study.flagged_intervals(alphas, np.zeros(6, bool)) == []
+    assert all(math.isnan(v) for v in energy_study.angle_range([]))
+    assert energy_study.angle_range([(62.5, 63.0), (70.0, 71.25)]) == (62.5, 71.25, 1.75)
     with pytest.raises(ValueError, match="shape"):
-        energy_study.angle_range(alphas, [1, 0])
+        energy_study.flagged_intervals(alphas, [1, 0])
+    with pytest.raises(ValueError, match="increasing"):
+        energy_study.flagged_intervals(alphas[::-1], np.ones(6, bool))
+    with pytest.raises(ValueError, match="lo <= hi"):
+        energy_study.angle_range([(70.0, 60.0)])
 
 
 def test_self_stable_angles_any_branch_counts():
@@ -224,6 +234,29 @@ def test_self_stable_angles_any_branch_counts():
     np.testing.assert_array_equal(flags2, flags)
     with pytest.raises(ValueError, match="stable"):
         energy_study.self_stable_angles(fp.drop_vars("stable"))
+    # without refined ranges in the attributes, the runs of grid angles
+    assert energy_study.self_stable_ranges(fp) == {
+        "R": [],
+        "W": [(65.0, 65.0), (75.0, 75.0)],
+        "GR": [(60.0, 60.0)],
+    }
+
+
+def test_self_stable_ranges_prefer_the_refined_attributes():
+    fp = xr.Dataset(
+        {"stable": (("gait", "alpha"), np.zeros((3, 2), np.int8))},
+        coords={"gait": ("gait", list(GAIT_DIM)), "alpha": ("alpha", [60.0, 70.0])},
+        attrs={
+            "self_stable_ranges_R": "[]",
+            "self_stable_ranges_W": "[[66.25, 71.5], [80.0, 80.5]]",
+            "self_stable_ranges_GR": "[[58.0, 59.0]]",
+        },
+    )
+    ranges = energy_study.self_stable_ranges(fp)
+    assert ranges == {"R": [], "W": [(66.25, 71.5), (80.0, 80.5)], "GR": [(58.0, 59.0)]}
+    fp.attrs["self_stable_ranges_W"] = "66.25 to 71.5"
+    with pytest.raises(ValueError, match="self_stable_ranges_W"):
+        energy_study.self_stable_ranges(fp)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -300,6 +333,19 @@ def test_summary_takes_stable_angles_from_fixed_points(registered):
     assert float(s["self_stable_alpha_max"].sel(gait="W")) == 70.0
     assert float(s["self_stable_alpha_width"].sel(gait="W")) == 2.0
     assert np.isnan(float(s["self_stable_alpha_min"].sel(gait="R")))
+    # the refined intervals of the attributes win over the grid
+    fp.attrs.update(
+        self_stable_ranges_R="[[85.0, 86.0]]",
+        self_stable_ranges_W="[[67.2, 69.0], [69.5, 70.4]]",
+        self_stable_ranges_GR="[]",
+    )
+    s = _synthetic_summary(820.0, [0, 0, 0, 0], False, fixed=fp)
+    np.testing.assert_allclose(
+        s["self_stable_alpha_min"].values, [85.0, 67.2, np.nan], rtol=0, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        s["self_stable_alpha_width"].values, [1.0, 2.7, np.nan], rtol=0, atol=1e-12
+    )
 
 
 def test_collect_sorts_energies_and_checks_settings(registered, tmp_path):

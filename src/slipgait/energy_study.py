@@ -39,14 +39,18 @@ Area fraction of the disk
     its maximum over alpha). Only vertices with ``steps = max_steps`` whose tabulated first step
     at alpha succeeds can qualify, so only those are simulated, most nearly fixed first (smallest
     one-step displacement), stopping at the first one that reaches the cap: the answer is exact
-    for the grid, not a sample. The range is the smallest and largest such angle [degree] and
-    its width their difference (NaN where there is none). These are the constant angles of
-    attack that sustain the gait on the paper's 25-step plateau.
+    for the grid, not a sample. ``_min`` and ``_max`` are the smallest and largest such angle
+    [degree]; ``_width`` is the total length of the runs of consecutive plateau angles
+    ((n - 1) * d_alpha for a run of n grid angles, as the regions' viability width), which is
+    ``_max - _min`` when the plateau angles form one run. All NaN where there is none. These are
+    the constant angles of attack that sustain the gait on the paper's 25-step plateau.
 ``self_stable_alpha_min`` / ``_max`` / ``_width`` (gait)
     From the fixed points of the one-step maps (``fixed_points.nc`` of the energy, when the
-    workflow computes it; ``has_fixed_points`` says whether it did): the smallest and largest
-    angle with a linearly stable fixed point (``stable == 1``) and their difference [degree];
-    NaN where no stable fixed point was found or there is no fixed-points dataset.
+    workflow computes it; ``has_fixed_points`` says whether it did): the angle intervals with a
+    linearly stable fixed point (:func:`self_stable_ranges`: the bisection-refined intervals
+    of :mod:`slipgait.fixed_points` where recorded, else runs of grid angles with
+    ``stable == 1``); their smallest and largest end and their total length [degree]. NaN where
+    no stable fixed point was found or there is no fixed-points dataset.
 Coexistence and walk-run transitions (:func:`coexistence_summary`)
     W and R *coexist* at an energy by a criterion if both gaits meet it there: plateau regions
     (``frac_finite_stable > 0``) or stable fixed points (finite ``self_stable_alpha_min``). A
@@ -59,6 +63,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
+import json
 import math
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
@@ -86,11 +91,13 @@ __all__ = [
     "coexistence_summary",
     "collect_energy_study",
     "disk_fraction_below",
+    "flagged_intervals",
     "plateau_angles",
     "plot_energy_angles",
     "plot_energy_study",
     "region_sizes",
     "self_stable_angles",
+    "self_stable_ranges",
     "summarize_energy",
     "vertex_areas",
     "write_energy_figures",
@@ -129,7 +136,7 @@ def _angle_range_attrs(kind: str, what: str) -> dict[str, dict[str, Any]]:
         },
         f"{kind}_alpha_width": {
             "units": "degree",
-            "long_name": f"largest minus smallest angle of attack {what}",
+            "long_name": f"total length of the intervals of angles of attack {what}",
         },
     }
 
@@ -372,34 +379,66 @@ def region_sizes(
 # angle ranges
 
 
-def angle_range(alphas_deg: np.ndarray, flags: np.ndarray) -> tuple[float, float, float]:
-    """Smallest and largest flagged angle and their difference.
+def flagged_intervals(alphas_deg: np.ndarray, flags: np.ndarray) -> list[tuple[float, float]]:
+    """Intervals of consecutive flagged grid angles.
 
     Parameters
     ----------
     alphas_deg : numpy.ndarray
-        Angles [degree], shape (n,).
+        Strictly increasing angles [degree], shape (n,).
     flags : numpy.ndarray
         Bool, shape (n,).
 
     Returns
     -------
-    alpha_min, alpha_max, width : float
-        [degree]; all NaN if no angle is flagged (a single flagged angle has width 0).
+    list of (float, float)
+        ``(first, last)`` angle of every maximal run of consecutive flagged angles [degree],
+        in increasing order (an isolated angle gives ``(a, a)``).
 
     Raises
     ------
     ValueError
-        If the shapes differ.
+        If the shapes differ or the angles are not strictly increasing.
     """
     alphas = np.asarray(alphas_deg, dtype=np.float64).reshape(-1)
     flags = np.asarray(flags, dtype=bool).reshape(-1)
     if alphas.shape != flags.shape:
         raise ValueError(f"alphas {alphas.shape} and flags {flags.shape} must have one shape")
-    if not flags.any():
+    if alphas.size > 1 and not np.all(np.diff(alphas) > 0):
+        raise ValueError("angles must be strictly increasing")
+    edges = np.diff(np.concatenate([[0], flags.astype(np.int8), [0]]))
+    starts = np.flatnonzero(edges == 1)
+    stops = np.flatnonzero(edges == -1) - 1
+    return [(float(alphas[a]), float(alphas[b])) for a, b in zip(starts, stops, strict=True)]
+
+
+def angle_range(intervals: Sequence[tuple[float, float]]) -> tuple[float, float, float]:
+    """Extent and total length of a set of angle intervals.
+
+    Parameters
+    ----------
+    intervals : sequence of (float, float)
+        Disjoint intervals ``(lo, hi)`` with ``lo <= hi`` [degree].
+
+    Returns
+    -------
+    alpha_min, alpha_max, width : float
+        Smallest ``lo``, largest ``hi`` and the summed lengths ``sum(hi - lo)`` [degree]; all
+        NaN for no interval. On a grid (:func:`flagged_intervals`) an isolated angle has length
+        0 and a run of n angles (n - 1) times the spacing, as the regions' viability windows.
+
+    Raises
+    ------
+    ValueError
+        If an interval has ``lo > hi`` or a non-finite end.
+    """
+    if len(intervals) == 0:
         return float("nan"), float("nan"), float("nan")
-    lo, hi = float(alphas[flags].min()), float(alphas[flags].max())
-    return lo, hi, hi - lo
+    lo = np.array([float(a) for a, _ in intervals])
+    hi = np.array([float(b) for _, b in intervals])
+    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(lo <= hi)):
+        raise ValueError(f"angle intervals must be finite with lo <= hi, got {list(intervals)}")
+    return float(lo.min()), float(hi.max()), float(np.sum(hi - lo))
 
 
 @contextlib.contextmanager
@@ -541,6 +580,50 @@ def self_stable_angles(fixed_points: xr.Dataset) -> tuple[np.ndarray, np.ndarray
     return alphas, out
 
 
+def self_stable_ranges(fixed_points: xr.Dataset) -> dict[str, list[tuple[float, float]]]:
+    """Angle intervals with a linearly stable fixed point, per gait.
+
+    The fixed-points dataset of :func:`slipgait.fixed_points.fixed_points_dataset` records the
+    intervals refined by bisection in its global attributes ``self_stable_ranges_{gait}`` (JSON
+    list of ``[alpha_min, alpha_max]`` [degree]); they are used where present. Otherwise the
+    intervals are the runs of consecutive grid angles of :func:`self_stable_angles`.
+
+    Parameters
+    ----------
+    fixed_points : xarray.Dataset
+        Fixed points of one energy.
+
+    Returns
+    -------
+    dict
+        ``{gait: [(alpha_min, alpha_max), ...]}`` for R, W, GR [degree].
+
+    Raises
+    ------
+    ValueError
+        If a ``self_stable_ranges_{gait}`` attribute is not a JSON list of pairs, or the
+        dataset has neither those attributes nor a ``stable`` variable.
+    """
+    out: dict[str, list[tuple[float, float]]] = {}
+    grid = None
+    for g, gait in enumerate(GAIT_DIM):
+        key = f"self_stable_ranges_{gait}"
+        if key in fixed_points.attrs:
+            try:
+                pairs = json.loads(str(fixed_points.attrs[key]))
+                out[gait] = [(float(a), float(b)) for a, b in pairs]
+            except (TypeError, ValueError) as err:
+                raise ValueError(
+                    f"fixed-points attribute {key} is not a JSON list of [alpha_min, alpha_max]: "
+                    f"{fixed_points.attrs[key]!r}"
+                ) from err
+            continue
+        if grid is None:
+            grid = self_stable_angles(fixed_points)
+        out[gait] = flagged_intervals(grid[0], grid[1][g])
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # datasets
 
@@ -617,12 +700,14 @@ def summarize_energy(
         np.array([sizes["n_transition_points"][p] for p in PAIR_DIM], dtype=np.int32),
     )
     data["plateau"] = (("gait", "alpha"), plateau.astype(np.int8))
-    ranges = np.array([angle_range(alphas, plateau[g]) for g in range(len(GAIT_DIM))])
+    ranges = np.array(
+        [angle_range(flagged_intervals(alphas, plateau[g])) for g in range(len(GAIT_DIM))]
+    )
     for k, suffix in enumerate(_RANGE_SUFFIXES):
         data[f"plateau{suffix}"] = ("gait", ranges[:, k])
     if fixed_points is not None:
-        fp_alphas, stable = self_stable_angles(fixed_points)
-        ss = np.array([angle_range(fp_alphas, stable[g]) for g in range(len(GAIT_DIM))])
+        stable_ranges = self_stable_ranges(fixed_points)
+        ss = np.array([angle_range(stable_ranges[g]) for g in GAIT_DIM])
     else:
         ss = np.full((len(GAIT_DIM), 3), np.nan)
     for k, suffix in enumerate(_RANGE_SUFFIXES):

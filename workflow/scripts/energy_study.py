@@ -38,19 +38,15 @@ def summary(smk) -> None:
         max_steps=smk.params.max_steps,
         threads=smk.threads,
     )
-    for name in ("frac_finite_stable", "frac_viable_2deg", "frac_one_step_to_stable"):
-        values = ds[name].values.round(4)
-        LOG.info("%s: %s", name, dict(zip(ds["gait"].values, values, strict=True)))
-    LOG.info(
-        "plateau angles [deg]: %s",
-        {
-            str(g): (
-                float(ds["plateau_alpha_min"].sel(gait=g)),
-                float(ds["plateau_alpha_max"].sel(gait=g)),
-            )
-            for g in ds["gait"].values
-        },
-    )
+    for name in (
+        "frac_finite_stable",
+        "frac_viable_2deg",
+        "frac_one_step_to_stable",
+        "plateau_alpha_min",
+        "plateau_alpha_max",
+    ):
+        values = {str(g): round(float(ds[name].sel(gait=g)), 4) for g in ds["gait"].values}
+        LOG.info("%s: %s", name, values)
     write_netcdf(ds, smk.output[0])
 
 

@@ -1,0 +1,14 @@
+# The paper's resolution: 65896 mesh vertices (131245 triangles, 545 on the boundary)
+# and 400 angles of attack in [55, 90] degrees, at E = 820 J.
+#   snakemake -j2 --configfile config/paper.yaml
+# Overrides config/config.yaml (loaded first); results go to their own folder so the
+# default-resolution results stay valid.
+mesh:
+  n_vertices: 65896
+alpha:
+  min: 55.0
+  max: 90.0
+  count: 400
+sweep:
+  chunks: 40
+results_dir: results/paper

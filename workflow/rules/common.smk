@@ -1,0 +1,169 @@
+# Shared helpers of the slipgait workflow: config validation, paths, per-job
+# parameters and resource estimates. Everything here runs when the workflow is
+# parsed, i.e. before any job, so a bad config value stops the run at once.
+
+import math
+import os
+from pathlib import Path
+
+import jsonschema
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+from slipgait.datasets import alpha_grid, chunk_bounds
+from slipgait.params import Params, Tolerances
+from slipgait.paths import ENERGY_PATTERN, REGION_FIGURES, format_energy
+
+
+def _config_error(key, message):
+    return WorkflowError(f"Invalid config value {key}: {message}")
+
+
+def _schema_error(err):
+    """One readable line naming the key of a jsonschema ValidationError."""
+    key = ".".join(str(part) for part in err.absolute_path) or "(top level)"
+    if err.validator == "additionalProperties":
+        return WorkflowError(f"Invalid config key under {key}: {err.message}")
+    if err.validator == "required":
+        return WorkflowError(f"Missing config key under {key}: {err.message}")
+    hint = ""
+    if err.validator == "type" and isinstance(err.instance, str):
+        hint = " (YAML reads a number like 1e-10 as text: write 1.0e-10)"
+    return WorkflowError(f"Invalid config value {key} = {err.instance!r}: {err.message}{hint}")
+
+
+def _validate_config(config):
+    try:
+        validate(config, "../schemas/config.schema.yaml")
+    except WorkflowError as err:
+        # snakemake raises its WorkflowError while handling jsonschema's ValidationError
+        cause = err.__cause__ or err.__context__
+        if not isinstance(cause, jsonschema.ValidationError):
+            raise
+        raise _schema_error(cause) from None
+    # checks across keys, which the schema cannot express
+    try:
+        tolerances = Tolerances(**config["tolerances"])
+    except ValueError as err:
+        raise _config_error("tolerances", str(err)) from None
+    energies = []
+    for energy in config["energies"]:
+        try:
+            Params(**config["params"], energy=energy)
+            energies.append(format_energy(energy))
+        except ValueError as err:
+            raise _config_error("energies", str(err)) from None
+    if len(set(energies)) != len(energies):
+        raise _config_error("energies", f"{config['energies']} name the same folder twice")
+    if format_energy(config["book_energy"]) not in energies:
+        raise _config_error(
+            "book_energy", f"{config['book_energy']!r} is not one of energies {config['energies']}"
+        )
+    alpha = config["alpha"]
+    try:
+        alpha_grid(alpha["min"], alpha["max"], alpha["count"])
+    except ValueError as err:
+        raise _config_error("alpha", str(err)) from None
+    try:
+        chunk_bounds(alpha["count"], config["sweep"]["chunks"])
+    except ValueError as err:
+        raise _config_error("sweep.chunks", str(err)) from None
+    return energies, tolerances
+
+
+ENERGIES, TOLERANCES = _validate_config(config)
+# the checkout holding this workflow; envs/slipgait.post-deploy.sh installs it (--sdm conda)
+os.environ.setdefault("SLIPGAIT_SOURCE", str(Path(workflow.basedir).resolve().parent))
+RESULTS = config["results_dir"].rstrip("/")
+N_CHUNKS = config["sweep"]["chunks"]
+CHUNKS = [f"{i:03d}" for i in range(N_CHUNKS)]
+BOOK_ENERGY = format_energy(config["book_energy"])
+
+
+wildcard_constraints:
+    energy=ENERGY_PATTERN,
+    chunk=r"[0-9]{3}",
+
+
+def final_targets(per_energy, global_targets):
+    """Every final output: each per-energy name for every energy, then the global ones."""
+    targets = [f"{RESULTS}/E{energy}/{name}" for energy in ENERGIES for name in per_energy]
+    return targets + [f"{RESULTS}/{name}" for name in global_targets]
+
+
+def model_params(wildcards):
+    """Keyword arguments of slipgait.Params for the job's energy."""
+    return {**config["params"], "energy": float(wildcards.energy)}
+
+
+def tolerance_params(wildcards):
+    """Keyword arguments of slipgait.Tolerances (as validated)."""
+    return dict(config["tolerances"])
+
+
+def chunk_params(wildcards):
+    """Angle grid and the chunk of it one sweep job computes."""
+    return {
+        "alpha_min": config["alpha"]["min"],
+        "alpha_max": config["alpha"]["max"],
+        "count": config["alpha"]["count"],
+        "chunk": int(wildcards.chunk),
+        "n_chunks": N_CHUNKS,
+    }
+
+
+def alpha_params(wildcards):
+    """The whole angle grid (the merged maps must cover it exactly)."""
+    return {
+        "alpha_min": config["alpha"]["min"],
+        "alpha_max": config["alpha"]["max"],
+        "count": config["alpha"]["count"],
+    }
+
+
+# Resource estimates. Sizes: one (alpha, point) entry of a maps dataset takes
+# about 80 bytes; the measured cost of one step is a few microseconds per core.
+_ENTRY_BYTES = 80
+_STEP_SECONDS = 2e-5
+
+
+def _entries(per_chunk=False):
+    n_alpha = config["alpha"]["count"]
+    if per_chunk:
+        n_alpha = max(b - a for a, b in chunk_bounds(n_alpha, N_CHUNKS))
+    return config["mesh"]["n_vertices"] * n_alpha
+
+
+def _mem_mb(entries, copies, attempt):
+    return int(math.ceil((500 + copies * entries * _ENTRY_BYTES / 1e6) * attempt))
+
+
+def _minutes(seconds, attempt):
+    return int(math.ceil((5 + seconds / 60.0) * attempt))
+
+
+def sweep_mem_mb(wildcards, attempt):
+    return _mem_mb(_entries(per_chunk=True), 4, attempt)
+
+
+def sweep_runtime(wildcards, attempt):
+    steps = 2 * _entries(per_chunk=True)
+    return _minutes(10 * steps * _STEP_SECONDS / config["sweep"]["threads"], attempt)
+
+
+def merge_mem_mb(wildcards, attempt):
+    return _mem_mb(_entries(), 3, attempt)
+
+
+def regions_mem_mb(wildcards, attempt):
+    return _mem_mb(_entries(), 6, attempt)
+
+
+def regions_runtime(wildcards, attempt):
+    # direct multi-step simulation: up to max_steps steps per point, angle and gait
+    steps = 3 * _entries() * config["regions"]["max_steps"]
+    return _minutes(steps * _STEP_SECONDS / config["regions"]["threads"], attempt)
+
+
+def figures_mem_mb(wildcards, attempt):
+    return _mem_mb(config["mesh"]["n_vertices"] * 64, 2, attempt)

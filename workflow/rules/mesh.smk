@@ -1,0 +1,20 @@
+# Stage 1: Delaunay mesh of the energy disk of the section, one per energy.
+
+
+rule mesh:
+    output:
+        f"{RESULTS}/E{{energy}}/mesh.nc",
+    log:
+        f"{RESULTS}/E{{energy}}/logs/mesh.log",
+    params:
+        model=model_params,
+        tolerances=tolerance_params,
+        n_vertices=config["mesh"]["n_vertices"],
+    threads: 1
+    resources:
+        mem_mb=lambda wildcards, attempt: 1000 * attempt,
+        runtime=lambda wildcards, attempt: 10 * attempt,
+    conda:
+        "../envs/slipgait.yaml"
+    script:
+        "../scripts/mesh.py"

@@ -1,0 +1,131 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: slipgait workflow configuration
+description: >
+  Configuration of the slipgait workflow (config/config.yaml and the files passed
+  with --configfile, which override it key by key). Every key is checked before any
+  job runs; an unknown key is an error, so a misspelt key cannot be silently ignored.
+type: object
+additionalProperties: false
+required: [energies, book_energy, params, tolerances, mesh, alpha, sweep, regions]
+properties:
+  energies:
+    description: Total energies to study [J]; one results_dir/E{energy}/ folder each.
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items:
+      type: number
+      exclusiveMinimum: 0
+  book_energy:
+    description: The energy [J] whose results the book shows; one of energies.
+    type: number
+    exclusiveMinimum: 0
+  params:
+    description: Physical parameters of the SLIP (paper Table I).
+    type: object
+    additionalProperties: false
+    required: [m, k, r0, g]
+    properties:
+      m:
+        description: Body mass [kg].
+        type: number
+        exclusiveMinimum: 0
+      k:
+        description: Leg stiffness [N m-1].
+        type: number
+        exclusiveMinimum: 0
+      r0:
+        description: Rest length of the legs [m].
+        type: number
+        exclusiveMinimum: 0
+      g:
+        description: Gravitational acceleration [m s-2].
+        type: number
+        exclusiveMinimum: 0
+  tolerances:
+    description: Integrator settings (slipgait.Tolerances).
+    type: object
+    additionalProperties: false
+    required: [rtol, atol, t_max]
+    properties:
+      rtol:
+        description: Relative local error tolerance [1].
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+      atol:
+        description: Absolute local error tolerance.
+        type: number
+        exclusiveMinimum: 0
+      t_max:
+        description: Time limit of one chart [s].
+        type: number
+        exclusiveMinimum: 0
+      max_steps:
+        description: Integrator steps allowed in one chart (default of slipgait.Tolerances if absent).
+        type: integer
+        minimum: 1
+  mesh:
+    type: object
+    additionalProperties: false
+    required: [n_vertices]
+    properties:
+      n_vertices:
+        description: Vertices of the Delaunay mesh of the energy disk (the paper - 65896).
+        type: integer
+        minimum: 12
+  alpha:
+    description: Grid of angles of attack, numpy.linspace(min, max, count) [degree].
+    type: object
+    additionalProperties: false
+    required: [min, max, count]
+    properties:
+      min:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 90
+      max:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 90
+      count:
+        type: integer
+        minimum: 1
+  sweep:
+    type: object
+    additionalProperties: false
+    required: [chunks]
+    properties:
+      chunks:
+        description: >
+          Number of jobs the angle grid is split into (contiguous ranges); at most
+          alpha.count. More chunks than cores keeps every core busy.
+        type: integer
+        minimum: 1
+        maximum: 1000
+      threads:
+        description: Threads of one sweep job.
+        type: integer
+        minimum: 1
+        default: 1
+  regions:
+    type: object
+    additionalProperties: false
+    required: [max_steps]
+    properties:
+      max_steps:
+        description: Cap of the finite-stability step count (the paper - 25).
+        type: integer
+        minimum: 1
+        maximum: 32767
+      threads:
+        description: Threads of the regions job.
+        type: integer
+        minimum: 1
+        default: 2
+  results_dir:
+    description: Folder of all results, relative to the working directory.
+    type: string
+    minLength: 1
+    pattern: "^[^{}]+$"
+    default: results

@@ -1,0 +1,22 @@
+"""Merge the sweep chunks of one energy into maps.nc (rule ``merge_maps``)."""
+
+import logging
+
+from _wflog import run
+
+from slipgait.datasets import alpha_grid, merge_maps
+from slipgait.io import open_dataset, write_netcdf
+
+LOG = logging.getLogger("slipgait.workflow")
+
+
+def main(smk) -> None:
+    grid = smk.params.grid
+    expected = alpha_grid(grid["alpha_min"], grid["alpha_max"], grid["count"])
+    chunks = [open_dataset(path) for path in smk.input.chunks]
+    maps = merge_maps(chunks, expected_alphas=expected)
+    LOG.info("merged %d chunks: %s", len(chunks), dict(maps.sizes))
+    write_netcdf(maps, smk.output[0])
+
+
+run(main, snakemake)  # noqa: F821

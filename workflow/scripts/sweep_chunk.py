@@ -1,0 +1,38 @@
+"""One-step maps of all mesh vertices for one chunk of the angle grid (rule ``sweep_chunk``)."""
+
+import logging
+
+from _wflog import run
+
+from slipgait import Params, Tolerances
+from slipgait.datasets import chunk_alphas, sweep_maps
+from slipgait.io import open_dataset, write_netcdf
+
+LOG = logging.getLogger("slipgait.workflow")
+
+
+def main(smk) -> None:
+    params = Params(**smk.params.model)
+    tol = Tolerances(**smk.params.tolerances)
+    grid = smk.params.grid
+    alphas = chunk_alphas(
+        grid["alpha_min"], grid["alpha_max"], grid["count"], grid["chunk"], grid["n_chunks"]
+    )
+    mesh = open_dataset(smk.input.mesh)
+    LOG.info(
+        "chunk %d of %d: %d angles in [%.6g, %.6g] deg x %d points",
+        grid["chunk"],
+        grid["n_chunks"],
+        alphas.size,
+        alphas[0],
+        alphas[-1],
+        mesh.sizes["point"],
+    )
+    maps = sweep_maps(mesh, alphas, params, tol, threads=smk.threads)
+    for family in ("R", "D"):
+        ok = int((maps[f"{family}_outcome"] == 0).sum())
+        LOG.info("%s: %d of %d steps succeeded", family, ok, maps[f"{family}_outcome"].size)
+    write_netcdf(maps, smk.output[0])
+
+
+run(main, snakemake)  # noqa: F821

@@ -1,0 +1,31 @@
+"""The paper's quantitative statements checked against the data (rule ``claims``)."""
+
+import logging
+
+from _wflog import run
+
+from slipgait import Params, Tolerances
+from slipgait.claims import evaluate_claims
+from slipgait.io import open_dataset, provenance_attrs, write_json
+
+LOG = logging.getLogger("slipgait.workflow")
+
+
+def main(smk) -> None:
+    params = Params(**smk.params.model)
+    tol = Tolerances(**smk.params.tolerances)
+    maps = open_dataset(smk.input.maps)
+    regions = open_dataset(smk.input.regions)
+    claims = evaluate_claims(maps, regions, params)
+    for claim in claims:
+        LOG.info("%s", claim)
+    document = {
+        "energy": params.energy,
+        "provenance": provenance_attrs(params, tol),
+        "regions_max_steps": regions.attrs.get("max_steps"),
+        "claims": claims,
+    }
+    write_json(document, smk.output[0])
+
+
+run(main, snakemake)  # noqa: F821

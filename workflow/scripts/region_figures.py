@@ -1,0 +1,28 @@
+"""The paper's region figures of one energy (rule ``region_figures``)."""
+
+import logging
+from pathlib import Path
+
+from _wflog import run
+
+from slipgait import Params
+from slipgait.figures import plot_regions
+from slipgait.io import open_dataset
+
+LOG = logging.getLogger("slipgait.workflow")
+
+
+def main(smk) -> None:
+    params = Params(**smk.params.model)
+    regions = open_dataset(smk.input.regions)
+    mesh = open_dataset(smk.input.mesh)
+    expected = {Path(path).resolve() for path in smk.output}
+    outdir = Path(smk.output[0]).parent
+    written = {Path(path).resolve() for path in plot_regions(regions, mesh, params, outdir)}
+    LOG.info("wrote %s", sorted(str(path) for path in written))
+    missing = expected - written
+    if missing:
+        raise RuntimeError(f"plot_regions did not write {sorted(str(p) for p in missing)}")
+
+
+run(main, snakemake)  # noqa: F821

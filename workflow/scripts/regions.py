@@ -1,0 +1,29 @@
+"""Finite stability, viability, stable-step and transition regions (rule ``regions``)."""
+
+import logging
+
+from _wflog import run
+
+from slipgait import Params, Tolerances
+from slipgait.attrs import apply_cf_attrs
+from slipgait.datasets import with_provenance
+from slipgait.io import open_dataset, write_netcdf
+from slipgait.regions import compute_regions
+
+LOG = logging.getLogger("slipgait.workflow")
+
+
+def main(smk) -> None:
+    params = Params(**smk.params.model)
+    tol = Tolerances(**smk.params.tolerances)
+    maps = open_dataset(smk.input.maps)
+    mesh = open_dataset(smk.input.mesh)
+    regions = compute_regions(
+        maps, mesh, params, tol, max_steps=smk.params.max_steps, threads=smk.threads
+    )
+    LOG.info("regions: %s", dict(regions.sizes))
+    regions = with_provenance(apply_cf_attrs(regions), params, tol, max_steps=smk.params.max_steps)
+    write_netcdf(regions, smk.output[0])
+
+
+run(main, snakemake)  # noqa: F821

@@ -1,0 +1,88 @@
+"""Fixtures running the Snakemake workflow on the tiny test config (config/test.yaml).
+
+``tiny_results`` (session scope) runs the whole workflow once, end to end, with
+``-j2`` in a temporary working directory and returns its ``results`` folder; every
+test that needs workflow outputs (workflow, book, regions) shares that one run.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+SNAKEFILE = REPO / "workflow" / "Snakefile"
+TEST_CONFIG = REPO / "config" / "test.yaml"
+
+#: Generous limit for one snakemake invocation on the tiny config [s].
+SNAKEMAKE_TIMEOUT = 900
+
+
+def snakemake_command(
+    workdir: Path, *args: str, configfile: Path | None = TEST_CONFIG
+) -> list[str]:
+    """Command line running this repository's workflow in ``workdir``.
+
+    Uses the Python of the test run (``python -m snakemake``), so the jobs' scripts
+    run in the same environment as the tests. ``configfile=None`` passes no
+    ``--configfile`` (the workflow then reads ``config/config.yaml`` of ``workdir``).
+    """
+    command = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE)]
+    command += ["--directory", str(workdir)]
+    if configfile is not None:
+        command += ["--configfile", str(configfile)]
+    return command + list(args)
+
+
+def run_snakemake(
+    workdir: Path,
+    *args: str,
+    configfile: Path | None = TEST_CONFIG,
+    check: bool = True,
+    timeout: float = SNAKEMAKE_TIMEOUT,
+) -> subprocess.CompletedProcess:
+    """Run snakemake to completion; with ``check`` fail the test showing its output."""
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.run(
+        snakemake_command(workdir, *args, configfile=configfile),
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
+    )
+    if check and proc.returncode != 0:
+        pytest.fail(
+            f"snakemake {' '.join(args)} failed with status {proc.returncode}\n"
+            f"--- stdout ---\n{proc.stdout[-5000:]}\n--- stderr ---\n{proc.stderr[-10000:]}"
+        )
+    return proc
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    """The whole workflow run once on config/test.yaml: (working directory, process).
+
+    ``--keep-going`` makes every job that can run do so even if another fails, so
+    each stage's outputs can be checked on their own; ``test_workflow_completes``
+    checks that the run as a whole succeeded.
+    """
+    workdir = tmp_path_factory.mktemp("tiny_workflow")
+    proc = run_snakemake(workdir, "--cores", "2", "--keep-going", check=False)
+    return workdir, proc
+
+
+@pytest.fixture(scope="session")
+def tiny_workdir(tiny_run) -> Path:
+    """Working directory of the tiny end-to-end run."""
+    return tiny_run[0]
+
+
+@pytest.fixture(scope="session")
+def tiny_results(tiny_workdir: Path) -> Path:
+    """The ``results`` folder of the tiny end-to-end run (holds ``E820/``)."""
+    return tiny_workdir / "results"

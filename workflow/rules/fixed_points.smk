@@ -1,0 +1,34 @@
+# Stage: symmetric fixed points of the one-step maps R, W and GR on the diameter vy = 0,
+# their eigenvalues and the self-stable angle ranges (slipgait.fixed_points), on the
+# config's angle grid; independent of the sweep (direct simulation, no mesh).
+#   results_dir/E{energy}/fixed_points.nc, results_dir/E{energy}/figures/fixed_points.png
+
+# points of the diameter vy = 0 scanned for roots at every angle (slipgait.fixed_points)
+FIXED_POINTS_N_GRID = 1001
+
+
+def fixed_points_runtime(wildcards, threads, attempt):
+    # three gaits, one step per (angle, diameter point), plus root refinement and Jacobians
+    steps = 3 * config["alpha"]["count"] * FIXED_POINTS_N_GRID * 1.5
+    return _minutes(steps * _STEP_SECONDS / threads, attempt)
+
+
+rule fixed_points:
+    output:
+        dataset=f"{RESULTS}/E{{energy}}/fixed_points.nc",
+        figure=f"{RESULTS}/E{{energy}}/figures/fixed_points.png",
+    log:
+        f"{RESULTS}/E{{energy}}/logs/fixed_points.log",
+    params:
+        model=model_params,
+        tolerances=tolerance_params,
+        alpha=alpha_params,
+        n_grid=FIXED_POINTS_N_GRID,
+    threads: config["regions"]["threads"]
+    resources:
+        mem_mb=lambda wildcards, attempt: 1000 * attempt,
+        runtime=fixed_points_runtime,
+    conda:
+        "../envs/slipgait.yaml"
+    script:
+        "../scripts/fixed_points.py"

@@ -22,13 +22,13 @@ tolerances:
   t_max: 5.0     # time limit of one chart [s]
 
 mesh:
-  n_vertices: 3000   # the paper: 65896
+  n_vertices: 10000  # the paper: 65896
 
 # angles of attack: numpy.linspace(min, max, count) [degree]
 alpha:
   min: 55.0
   max: 90.0
-  count: 100         # the paper: 400
+  count: 200         # the paper: 400
 
 sweep:
   chunks: 8          # jobs the angle grid is split into

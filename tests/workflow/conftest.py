@@ -3,6 +3,8 @@
 ``tiny_results`` (session scope) runs the whole workflow once, end to end, with
 ``-j2`` in a temporary working directory and returns its ``results`` folder; every
 test that needs workflow outputs (workflow, book, regions) shares that one run.
+``run_snakemake`` / ``snakemake_command`` give tests the helpers to run the workflow
+themselves (this file imports nothing from the tests, so it can move as a whole).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ TEST_CONFIG = REPO / "config" / "test.yaml"
 SNAKEMAKE_TIMEOUT = 900
 
 
-def snakemake_command(
+def _snakemake_command(
     workdir: Path, *args: str, configfile: Path | None = TEST_CONFIG
 ) -> list[str]:
     """Command line running this repository's workflow in ``workdir``.
@@ -38,7 +40,7 @@ def snakemake_command(
     return command + list(args)
 
 
-def run_snakemake(
+def _run_snakemake(
     workdir: Path,
     *args: str,
     configfile: Path | None = TEST_CONFIG,
@@ -48,7 +50,7 @@ def run_snakemake(
     """Run snakemake to completion; with ``check`` fail the test showing its output."""
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.run(
-        snakemake_command(workdir, *args, configfile=configfile),
+        _snakemake_command(workdir, *args, configfile=configfile),
         cwd=workdir,
         capture_output=True,
         text=True,
@@ -72,7 +74,7 @@ def tiny_run(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
     checks that the run as a whole succeeded.
     """
     workdir = tmp_path_factory.mktemp("tiny_workflow")
-    proc = run_snakemake(workdir, "--cores", "2", "--keep-going", check=False)
+    proc = _run_snakemake(workdir, "--cores", "2", "--keep-going", check=False)
     return workdir, proc
 
 
@@ -86,3 +88,15 @@ def tiny_workdir(tiny_run) -> Path:
 def tiny_results(tiny_workdir: Path) -> Path:
     """The ``results`` folder of the tiny end-to-end run (holds ``E820/``)."""
     return tiny_workdir / "results"
+
+
+@pytest.fixture(scope="session")
+def run_snakemake():
+    """Function running the workflow in a folder to completion (see ``_run_snakemake``)."""
+    return _run_snakemake
+
+
+@pytest.fixture(scope="session")
+def snakemake_command():
+    """Function giving the workflow's command line (see ``_snakemake_command``)."""
+    return _snakemake_command

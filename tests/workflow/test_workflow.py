@@ -24,13 +24,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import REPO, TEST_CONFIG, run_snakemake, snakemake_command
 
 from slipgait import OUTCOME_NAMES
 from slipgait.datasets import alpha_grid, params_from_attrs, tolerances_from_attrs
 from slipgait.io import open_dataset
 from slipgait.paths import REGION_FIGURES
 
+REPO = Path(__file__).resolve().parents[2]
+TEST_CONFIG = REPO / "config" / "test.yaml"
 CONFIG = yaml.safe_load(TEST_CONFIG.read_text())
 N_CHUNKS = CONFIG["sweep"]["chunks"]
 N_POINT = CONFIG["mesh"]["n_vertices"]
@@ -163,8 +164,13 @@ def test_figures_output(tiny_results):
 def test_claims_output(tiny_results):
     document = json.loads((_e820(tiny_results) / "claims.json").read_text())
     assert document["energy"] == 820.0
-    assert isinstance(document["claims"], list) and document["claims"]
-    assert all(isinstance(claim, dict) and claim for claim in document["claims"])
+    claims = document["claims"]
+    assert isinstance(claims, list) and claims
+    ids = [claim["id"] for claim in claims]
+    assert len(set(ids)) == len(ids)
+    for claim in claims:
+        assert claim["statement"] and claim["sentence"], claim["id"]
+        assert isinstance(claim["reproduced"], bool), claim["id"]
     for key in PROVENANCE:
         assert key in document["provenance"], key
 
@@ -196,7 +202,7 @@ def test_no_temporary_files_left(tiny_results):
     assert [p for p in tiny_results.rglob("*.tmp")] == []
 
 
-def test_second_run_has_nothing_to_do(tiny_run):
+def test_second_run_has_nothing_to_do(tiny_run, run_snakemake):
     workdir, _ = tiny_run
     before = {p: p.stat().st_mtime_ns for p in (workdir / "results").rglob("*") if p.is_file()}
     dry = run_snakemake(workdir, "--dry-run")
@@ -210,7 +216,7 @@ def test_second_run_has_nothing_to_do(tiny_run):
 # --- static checks and config validation -----------------------------------------------
 
 
-def test_lint_is_clean(tmp_path):
+def test_lint_is_clean(tmp_path, run_snakemake):
     proc = run_snakemake(tmp_path, "--lint", check=False)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
@@ -226,11 +232,11 @@ def test_lint_is_clean(tmp_path):
         ("energies.yaml", {"mesh": 7, "sweep_chunk": 56}),
     ],
 )
-def test_shipped_configs_are_valid(tmp_path, extra, jobs):
+def test_shipped_configs_are_valid(tmp_path, extra, jobs, run_snakemake):
     """config.yaml alone, and paper.yaml / energies.yaml on top of it, plan the full DAG."""
     shutil.copytree(REPO / "config", tmp_path / "config")
     configfile = None if extra is None else tmp_path / "config" / extra
-    planned, out = _jobs_planned(tmp_path, configfile=configfile)
+    planned, out = _jobs_planned(run_snakemake, tmp_path, configfile=configfile)
     assert "Invalid config" not in out, out
     for rule, count in jobs.items():
         assert planned.get(rule) == count, out
@@ -250,7 +256,7 @@ def test_shipped_configs_are_valid(tmp_path, extra, jobs):
         ({"regions": {"max_steps": 0}}, "regions.max_steps"),
     ],
 )
-def test_invalid_config_stops_before_any_job(tmp_path, change, key):
+def test_invalid_config_stops_before_any_job(tmp_path, change, key, run_snakemake):
     config = yaml.safe_load(TEST_CONFIG.read_text())
     for name, value in change.items():
         if isinstance(value, dict):
@@ -282,9 +288,9 @@ def _incomplete_outputs(workdir: Path) -> set[str]:
 
 
 def _jobs_planned(
-    workdir: Path, *args: str, configfile: Path | None = TEST_CONFIG
+    run, workdir: Path, *args: str, configfile: Path | None = TEST_CONFIG
 ) -> tuple[dict[str, int], str]:
-    proc = run_snakemake(workdir, "--dry-run", *args, configfile=configfile, check=False)
+    proc = run(workdir, "--dry-run", *args, configfile=configfile, check=False)
     out = proc.stdout + proc.stderr
     counts: dict[str, int] = {}
     lines = out.splitlines()
@@ -297,7 +303,7 @@ def _jobs_planned(
     return counts, out
 
 
-def test_restart_after_a_killed_atomic_write(tiny_workdir, tmp_path):
+def test_restart_after_a_killed_atomic_write(tiny_workdir, tmp_path, run_snakemake):
     """A writer killed before its rename leaves only a hidden temp file: not taken as done."""
     workdir = tmp_path / "run"
     shutil.copytree(tiny_workdir, workdir, symlinks=True)
@@ -311,7 +317,7 @@ def test_restart_after_a_killed_atomic_write(tiny_workdir, tmp_path):
     victim.unlink()
     partial = victim.parent / f".{victim.name}.k1ll3d.tmp"
     partial.write_bytes(data[: len(data) // 3])
-    planned, out = _jobs_planned(workdir, "results/E820/maps.nc")
+    planned, out = _jobs_planned(run_snakemake, workdir, "results/E820/maps.nc")
     assert planned == {"sweep_chunk": 1, "merge_maps": 1}, out
     assert "results/E820/chunks/maps_001.nc" in out
     run_snakemake(workdir, "--cores", "2", "results/E820/maps.nc")
@@ -323,7 +329,7 @@ def test_restart_after_a_killed_atomic_write(tiny_workdir, tmp_path):
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
-def test_restart_after_interrupting_a_chunk(tmp_path, sig):
+def test_restart_after_interrupting_a_chunk(tmp_path, sig, run_snakemake, snakemake_command):
     """Interrupt the workflow while a sweep chunk runs; restart; nothing truncated counts."""
     workdir = tmp_path / "run"
     workdir.mkdir()
@@ -369,11 +375,13 @@ def test_restart_after_interrupting_a_chunk(tmp_path, sig):
         assert running in _incomplete_outputs(workdir)
         target.write_bytes(finished[0].read_bytes()[:512])
         # without --rerun-incomplete Snakemake refuses to go on ...
-        _, out = _jobs_planned(workdir, "--workflow-profile", "none", "results/E820/maps.nc")
+        _, out = _jobs_planned(
+            run_snakemake, workdir, "--workflow-profile", "none", "results/E820/maps.nc"
+        )
         assert "IncompleteFilesException" in out and running in out, out
     # ... and with the default profile (rerun-incomplete) it reruns the interrupted chunk
     # and the chunks that had not started, never a finished one
-    planned, out = _jobs_planned(workdir, "results/E820/maps.nc")
+    planned, out = _jobs_planned(run_snakemake, workdir, "results/E820/maps.nc")
     assert running in out
     assert planned.get("sweep_chunk") == N_CHUNKS - len(finished), out
     assert "mesh" not in planned, out

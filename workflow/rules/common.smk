@@ -146,9 +146,9 @@ def sweep_mem_mb(wildcards, attempt):
     return _mem_mb(_entries(per_chunk=True), 4, attempt)
 
 
-def sweep_runtime(wildcards, attempt):
+def sweep_runtime(wildcards, threads, attempt):
     steps = 2 * _entries(per_chunk=True)
-    return _minutes(10 * steps * _STEP_SECONDS / config["sweep"]["threads"], attempt)
+    return _minutes(10 * steps * _STEP_SECONDS / threads, attempt)
 
 
 def merge_mem_mb(wildcards, attempt):
@@ -159,10 +159,10 @@ def regions_mem_mb(wildcards, attempt):
     return _mem_mb(_entries(), 6, attempt)
 
 
-def regions_runtime(wildcards, attempt):
+def regions_runtime(wildcards, threads, attempt):
     # direct multi-step simulation: up to max_steps steps per point, angle and gait
     steps = 3 * _entries() * config["regions"]["max_steps"]
-    return _minutes(steps * _STEP_SECONDS / config["regions"]["threads"], attempt)
+    return _minutes(steps * _STEP_SECONDS / threads, attempt)
 
 
 def figures_mem_mb(wildcards, attempt):

@@ -18,6 +18,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -194,8 +195,8 @@ def test_every_job_wrote_its_log(tiny_results):
     for name in expected:
         text = (logs / name).read_text()
         assert "done in" in text, name
-        # jobs run with the Python that runs snakemake (the project's environment)
-        assert "python " in text
+        # jobs run with the Python that runs snakemake (here the test's environment)
+        assert f"python {sys.executable}\n" in text, name
 
 
 def test_no_temporary_files_left(tiny_results):

@@ -24,15 +24,21 @@ Margin
     distance from alpha to the nearer end [degree].
 Search
     Beam search over states. A node is expanded with :func:`slipgait.step_arrays` on the angle
-    grid for every allowed gait; a successful grid angle whose grid neighbours both succeed is a
+    grid for every allowed gait (with ``from_gait``: steps of that gait, then of the target gait
+    only; without: any gait); a successful grid angle whose grid neighbours both succeed is a
     child (its grid margin is its distance to the ends of the run of successful grid angles).
-    Neighbouring successful grid angles with a sign change of vy' and a landing r' on the target
-    curve are goal candidates. Children are ranked by the distance of their state to the target
-    set (hat coordinates, relative to L) minus a reward for the path's smallest grid margin;
-    states closer than 2 % of L to a better one are merged; the best ``beam_width`` survive. The
-    search stops at the first depth with a plan whose smallest margin is at least
-    ``good_margin``, or ``extra_depth`` depths after the first plan. The best plan: stable goal
-    first, then the smallest margin (up to ``good_margin``), then fewer steps.
+    Neighbouring successful grid angles of a target-gait step with a sign change of vy' and a
+    landing r' on the target curve are goal candidates. Ranking: an estimate of the steps still
+    needed, computed once by backward induction over the one-step maps on an ``n_cells`` x
+    ``n_cells`` grid of the disk (every other grid angle; images snapped to the nearest grid
+    point; at a state, the mean of the value at the nearest grid point and the largest value
+    around it), minus a reward of up to 0.5 for the path's smallest grid margin. Half of the beam
+    is the best-ranked children (states closer than 2 % of L to a better one merged), the other
+    half the children farthest from those already kept (farthest-point sampling, for
+    exploration). The search stops at the first depth with a plan whose smallest margin is at
+    least ``good_margin`` (on a stable goal, when the target has one), or ``extra_depth`` depths
+    after the first plan. The best plan: stable goal first, then the smallest margin (up to
+    ``good_margin``), then fewer steps.
 Monte Carlo
     Each trial executes the plan with every angle perturbed by N(0, sigma^2) noise and re-plans
     from the state actually reached after every step (feedback). A trial succeeds when a step

@@ -16,32 +16,20 @@ from slipgait.energy_study import (
 )
 
 
-def _writes_energy_file(name):
-    """True if some rule of the workflow writes results_dir/E{energy}/<name>."""
-    wanted = f"{RESULTS}/E{{energy}}/{name}"
-    for rule in workflow.rules:
-        for pattern in rule.output:
-            if re.sub(r"\{energy[^}]*\}", "{energy}", str(pattern)) == wanted:
-                return True
-    return False
-
-
-def energy_summary_inputs(wildcards):
-    """Regions, mesh and maps of the energy, and its fixed points if a rule makes them."""
-    folder = f"{RESULTS}/E{wildcards.energy}"
-    inputs = {
-        "regions": f"{folder}/regions.nc",
-        "mesh": f"{folder}/mesh.nc",
-        "maps": f"{folder}/maps.nc",
-    }
-    if _writes_energy_file(FIXED_POINTS):
-        inputs["fixed_points"] = f"{folder}/{FIXED_POINTS}"
-    return inputs
-
-
 rule energy_summary:
     input:
-        unpack(energy_summary_inputs),
+        regions=f"{RESULTS}/E{{energy}}/regions.nc",
+        mesh=f"{RESULTS}/E{{energy}}/mesh.nc",
+        maps=f"{RESULTS}/E{{energy}}/maps.nc",
+        # the energy's fixed points if some rule of the workflow writes E{energy}/fixed_points.nc
+        # (an empty list otherwise); evaluated once all rules are defined
+        fixed_points=lambda wildcards: [
+            f"{RESULTS}/E{wildcards.energy}/{FIXED_POINTS}"
+            for rule in workflow.rules
+            for pattern in rule.output
+            if re.sub(r"\{energy[^}]*\}", "{energy}", str(pattern))
+            == f"{RESULTS}/E{{energy}}/{FIXED_POINTS}"
+        ][:1],
     output:
         f"{RESULTS}/E{{energy}}/{ENERGY_SUMMARY}",
     log:

@@ -24,9 +24,9 @@ LOG = logging.getLogger("slipgait.workflow")
 def summary(smk) -> None:
     params = Params(**smk.params.model)
     tol = Tolerances(**smk.params.tolerances)
-    fixed_points = (
-        open_dataset(smk.input.fixed_points) if "fixed_points" in smk.input.keys() else None
-    )
+    # an empty list when no rule of the workflow computes the fixed points
+    found = list(smk.input.fixed_points)
+    fixed_points = open_dataset(found[0]) if found else None
     LOG.info("fixed points: %s", "used" if fixed_points is not None else "not computed")
     ds = summarize_energy(
         open_dataset(smk.input.regions),

@@ -384,6 +384,7 @@ def _study(**variables) -> xr.Dataset:
     n = len(energies)
     data = {
         "frac_finite_stable": (("energy", "gait"), np.zeros((n, 3))),
+        "frac_viable_2deg": (("energy", "gait"), np.zeros((n, 3))),
         "self_stable_alpha_min": (("energy", "gait"), np.full((n, 3), np.nan)),
         "has_fixed_points": ("energy", np.zeros(n, np.int8)),
         "n_transition_points": (("energy", "pair"), np.zeros((n, 4), np.int32)),
@@ -400,6 +401,7 @@ def test_coexistence_summary_of_known_study():
     study = _study(
         # gaits R, W, GR per energy
         frac_finite_stable=[[0.0, 0.2, 0.0], [0.1, 0.3, 0.0], [0.2, 0.0, 0.1]],
+        frac_viable_2deg=[[0.0, 0.5, 0.1], [0.3, 0.4, 0.1], [0.5, 0.2, 0.0]],
         self_stable_alpha_min=[[70.0, 68.0, np.nan], [71.0, 69.0, 60.0], [72.0, np.nan, 61.0]],
         has_fixed_points=[0, 1, 1],
         # pairs R->GR, GR->W, W->GR, W->R per energy
@@ -409,6 +411,8 @@ def test_coexistence_summary_of_known_study():
     assert out["energies"] == [780.0, 800.0, 820.0]
     assert out["plateau"] == {"R": [800.0, 820.0], "W": [780.0, 800.0], "GR": [820.0]}
     assert out["coexist_plateau"] == [800.0]
+    assert out["viable"] == {"R": [800.0, 820.0], "W": [780.0, 800.0, 820.0], "GR": [780.0, 800.0]}
+    assert out["coexist_viable"] == [800.0, 820.0]
     # 780 J has numbers but no fixed-points dataset: they do not count
     assert out["fixed_points_energies"] == [800.0, 820.0]
     assert out["self_stable"] == {"R": [800.0, 820.0], "W": [800.0], "GR": [800.0, 820.0]}

@@ -840,6 +840,8 @@ def coexistence_summary(study: xr.Dataset) -> dict[str, Any]:
         - ``plateau``: ``{gait: [...]}``, ``frac_finite_stable > 0`` (a 25-step plateau);
         - ``self_stable``: ``{gait: [...]}``, a stable fixed point exists (empty lists where no
           fixed points were computed; ``fixed_points_energies`` lists where they were);
+        - ``viable``: ``{gait: [...]}``, ``frac_viable_2deg > 0`` (one step with a 2° window);
+        - ``coexist_viable``: W and R both have a V(2°) region;
         - ``coexist_plateau``: W and R both have a plateau;
         - ``coexist_self_stable``: W and R both have a stable fixed point;
         - ``transition``: ``{pair: [...]}``, the pair has at least one transition point;
@@ -853,6 +855,7 @@ def coexistence_summary(study: xr.Dataset) -> dict[str, Any]:
     """
     need = (
         "frac_finite_stable",
+        "frac_viable_2deg",
         "self_stable_alpha_min",
         "has_fixed_points",
         "n_transition_points",
@@ -866,6 +869,7 @@ def coexistence_summary(study: xr.Dataset) -> dict[str, Any]:
         return [e for e, m in zip(energies, np.asarray(mask, dtype=bool), strict=True) if m]
 
     plateau = {g: where(study["frac_finite_stable"].sel(gait=g).values > 0.0) for g in GAIT_DIM}
+    viable = {g: where(study["frac_viable_2deg"].sel(gait=g).values > 0.0) for g in GAIT_DIM}
     has_fp = study["has_fixed_points"].values == 1
     self_stable = {
         g: where(has_fp & np.isfinite(study["self_stable_alpha_min"].sel(gait=g).values))
@@ -877,6 +881,8 @@ def coexistence_summary(study: xr.Dataset) -> dict[str, Any]:
         "plateau": plateau,
         "self_stable": self_stable,
         "fixed_points_energies": where(has_fp),
+        "viable": viable,
+        "coexist_viable": [e for e in viable["W"] if e in viable["R"]],
         "coexist_plateau": [e for e in plateau["W"] if e in plateau["R"]],
         "coexist_self_stable": [e for e in self_stable["W"] if e in self_stable["R"]],
         "transition": transition,
@@ -1001,7 +1007,7 @@ def plot_energy_angles(study: xr.Dataset) -> Figure:
                 hi[ok],
                 color="k",
                 lw=2.5,
-                label="stable fixed points",
+                label="stable fixed points (smallest to largest angle)",
             )
         ax.set_title(style["label"], fontsize=10)
         ax.set_xlabel("total energy E [J]")
@@ -1015,7 +1021,7 @@ def plot_energy_angles(study: xr.Dataset) -> Figure:
             ax.text(
                 0.5,
                 0.5,
-                "no plateau angle",
+                "no plateau angle" + ("\nno stable fixed point" if has_fp.any() else ""),
                 transform=ax.transAxes,
                 ha="center",
                 va="center",

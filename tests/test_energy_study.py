@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from types import MappingProxyType
 
 import numpy as np
 import pytest
@@ -16,32 +15,9 @@ from slipgait.attrs import GAIT_DIM, PAIR_DIM
 from slipgait.mesh import disk_mesh
 
 
-@pytest.fixture
-def registered(monkeypatch):
-    """The energy-study CF entries in the registry, as the datasets of the study need them.
-
-    The contract that slipgait.attrs holds exactly these entries is checked, without this
-    fixture, by test_registry_holds_the_energy_study_entries.
-    """
-    table = {
-        **attrs.VARIABLE_ATTRS,
-        **{k: MappingProxyType(dict(v)) for k, v in energy_study.ENERGY_STUDY_ATTRS.items()},
-    }
-    monkeypatch.setattr(attrs, "VARIABLE_ATTRS", MappingProxyType(table))
-
-
-def test_registry_holds_the_energy_study_entries():
-    missing = [n for n in energy_study.ENERGY_STUDY_ATTRS if n not in attrs.VARIABLE_ATTRS]
-    assert not missing, (
-        "slipgait.attrs.VARIABLE_ATTRS lacks the energy-study entries "
-        f"{missing}: copy them from slipgait.energy_study.ENERGY_STUDY_ATTRS"
-    )
-    for name, entry in energy_study.ENERGY_STUDY_ATTRS.items():
-        assert attrs.cf_attrs(name) == dict(entry), name
-
-
-def test_every_entry_has_units_or_flags():
-    for name, entry in energy_study.ENERGY_STUDY_ATTRS.items():
+def test_registry_holds_every_energy_study_variable():
+    for name in ("energy", *attrs.DATASET_VARIABLES["energy_study"]):
+        entry = attrs.cf_attrs(name)
         assert entry["long_name"], name
         assert ("units" in entry) != ("flag_values" in entry), name
 
@@ -288,7 +264,7 @@ def _synthetic_summary(energy: float, w_steps: list[int], w_r_transition: bool, 
     return energy_study.summarize_energy(regions, mesh, maps, p, tol, fixed_points=fixed)
 
 
-def test_summary_without_plateau_or_fixed_points(registered):
+def test_summary_without_plateau_or_fixed_points():
     s = _synthetic_summary(820.0, [3, 0, 1, 0], True)
     assert float(s["energy"]) == 820.0
     assert int(s["has_fixed_points"]) == 0
@@ -306,7 +282,7 @@ def test_summary_without_plateau_or_fixed_points(registered):
     assert s.attrs["param_energy"] == 820.0 and int(s.attrs["max_steps"]) == 25
 
 
-def test_summary_rejects_inputs_of_another_energy(registered):
+def test_summary_rejects_inputs_of_another_energy():
     p = slipgait.Params(energy=820.0)
     mesh = _square_mesh()
     mesh.attrs["energy"] = 840.0
@@ -322,7 +298,7 @@ def test_summary_rejects_inputs_of_another_energy(registered):
         energy_study.summarize_energy(regions, mesh, maps, p, slipgait.Tolerances())
 
 
-def test_summary_takes_stable_angles_from_fixed_points(registered):
+def test_summary_takes_stable_angles_from_fixed_points():
     fp = xr.Dataset(
         {"stable": (("gait", "alpha"), np.array([[0, 0, 0], [0, 1, 1], [0, 0, 0]], np.int8))},
         coords={"gait": ("gait", list(GAIT_DIM)), "alpha": ("alpha", [66.0, 68.0, 70.0])},
@@ -348,7 +324,7 @@ def test_summary_takes_stable_angles_from_fixed_points(registered):
     )
 
 
-def test_collect_sorts_energies_and_checks_settings(registered, tmp_path):
+def test_collect_sorts_energies_and_checks_settings(tmp_path):
     a = _synthetic_summary(840.0, [24, 0, 0, 0], False)
     b = _synthetic_summary(800.0, [0, 0, 0, 0], True)
     path = tmp_path / "E840_summary.nc"
@@ -457,7 +433,7 @@ def test_plateau_angles_equal_brute_force(real_energy):
     assert flags.any(), "the check needs at least one gait with a plateau"
 
 
-def test_real_summary_and_study(real_energy, registered, tmp_path):
+def test_real_summary_and_study(real_energy, tmp_path):
     p, tol, mesh, maps, regions = real_energy
     s = energy_study.summarize_energy(regions, mesh, maps, p, tol, threads=1)
     steps = regions["steps"].transpose("gait", "point").values

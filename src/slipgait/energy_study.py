@@ -65,7 +65,7 @@ import contextlib
 import datetime as _dt
 import json
 import math
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -82,7 +82,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ENERGY_STUDY",
-    "ENERGY_STUDY_ATTRS",
     "ENERGY_STUDY_FIGURES",
     "ENERGY_SUMMARY",
     "FIXED_POINTS",
@@ -122,82 +121,6 @@ _FRACTION_NAMES = (
 )
 _RANGE_SUFFIXES = ("_alpha_min", "_alpha_max", "_alpha_width")
 _SAME_ACROSS_ENERGIES = ("param_m", "param_k", "param_r0", "param_g", "max_steps")
-
-
-def _angle_range_attrs(kind: str, what: str) -> dict[str, dict[str, Any]]:
-    return {
-        f"{kind}_alpha_min": {
-            "units": "degree",
-            "long_name": f"smallest angle of attack {what}",
-        },
-        f"{kind}_alpha_max": {
-            "units": "degree",
-            "long_name": f"largest angle of attack {what}",
-        },
-        f"{kind}_alpha_width": {
-            "units": "degree",
-            "long_name": f"total length of the intervals of angles of attack {what}",
-        },
-    }
-
-
-#: CF attributes of the energy-study variables: the entries :mod:`slipgait.attrs` must hold
-#: (:func:`slipgait.attrs.apply_cf_attrs` refuses the datasets of this module until it does).
-ENERGY_STUDY_ATTRS: Mapping[str, Mapping[str, Any]] = {
-    "energy": {"units": "J", "long_name": "total mechanical energy"},
-    "L": {"units": "m", "long_name": "radius L of the energy disk in hat coordinates"},
-    "frac_stance_domain": {
-        "units": "1",
-        "long_name": "area fraction of the energy disk with r < r0 (stance possible)",
-    },
-    "frac_at_least_one_step": {
-        "units": "1",
-        "long_name": "area fraction of the energy disk where some angle of attack gives one "
-        "successful step (E_n, n >= 1)",
-    },
-    "frac_finite_stable": {
-        "units": "1",
-        "long_name": "area fraction of the energy disk with at least max_steps constant-angle "
-        "steps (E_inf stand-in)",
-    },
-    "frac_viable_2deg": {
-        "units": "1",
-        "long_name": "area fraction of the energy disk with a viable window of at least "
-        "2 degree (V(2 degree))",
-    },
-    "frac_one_step_to_stable": {
-        "units": "1",
-        "long_name": "area fraction of the energy disk mapped in one step into |vy| < 1e-3 m s-1",
-    },
-    "mean_steps": {
-        "units": "1",
-        "long_name": "area-weighted mean number of constant-angle steps over the points with "
-        "at least one step",
-    },
-    "frac_transition": {
-        "units": "1",
-        "long_name": "area fraction of the energy disk with a transition step from E_n of the "
-        "start gait into V(2 degree) of the target gait",
-    },
-    "n_transition_points": {
-        "units": "1",
-        "long_name": "number of mesh vertices with a transition step from E_n of the start "
-        "gait into V(2 degree) of the target gait",
-    },
-    "plateau": {
-        "long_name": "some mesh vertex makes at least max_steps steps under this constant "
-        "angle of attack",
-        "flag_values": [0, 1],
-        "flag_meanings": "no_plateau plateau",
-    },
-    **_angle_range_attrs("plateau", "under which some mesh vertex makes at least max_steps steps"),
-    **_angle_range_attrs("self_stable", "with a linearly stable fixed point of the one-step map"),
-    "has_fixed_points": {
-        "long_name": "a fixed-points dataset was available for this energy",
-        "flag_values": [0, 1],
-        "flag_meanings": "fixed_points_absent fixed_points_present",
-    },
-}
 
 
 # --------------------------------------------------------------------------------------------

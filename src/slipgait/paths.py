@@ -37,7 +37,18 @@ __all__ = [
     "format_energy",
     "parse_energy_tag",
     "result_path",
+    "results_root",
+    "book_energy",
+    "RESULTS_ENV",
+    "BOOK_ENERGY_ENV",
 ]
+
+#: Environment variable naming the results folder (the book build sets it).
+RESULTS_ENV = "SLIPGAIT_RESULTS"
+#: Environment variable naming the energy the book shows [J] (the book rule sets it).
+BOOK_ENERGY_ENV = "SLIPGAIT_BOOK_ENERGY"
+#: Energy of the paper [J], shown when nothing else says which.
+PAPER_ENERGY = 820.0
 
 #: File names inside one energy folder.
 MESH = "mesh.nc"
@@ -192,3 +203,38 @@ def chunk_name(index: int) -> str:
     if not 0 <= int(index) <= 999:
         raise ValueError(f"chunk index must be in 0..999, got {index!r}")
     return f"maps_{int(index):03d}.nc"
+
+
+def results_root(default: str | Path = "results") -> Path:
+    """The results folder: ``$SLIPGAIT_RESULTS`` if set, else ``default``.
+
+    Notebooks and scripts call this instead of writing a path, so that the book can
+    be built on any workflow run (the test suite builds it on a tiny one).
+    """
+    import os
+
+    return Path(os.environ.get(RESULTS_ENV) or default)
+
+
+def book_energy(results_dir: str | Path | None = None) -> float:
+    """The energy the book shows [J].
+
+    ``$SLIPGAIT_BOOK_ENERGY`` if set (the workflow's book rule sets it from the
+    config's ``book_energy``); else the only ``E*`` folder of ``results_dir``; else
+    the paper's 820 J.
+    """
+    import os
+
+    if os.environ.get(BOOK_ENERGY_ENV):
+        return float(os.environ[BOOK_ENERGY_ENV])
+    root = Path(results_dir) if results_dir is not None else results_root()
+    tags = sorted(p.name for p in root.glob("E*") if p.is_dir()) if root.is_dir() else []
+    energies = []
+    for tag in tags:
+        try:
+            energies.append(parse_energy_tag(tag))
+        except ValueError:
+            continue
+    if len(energies) == 1:
+        return energies[0]
+    return PAPER_ENERGY

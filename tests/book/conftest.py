@@ -58,19 +58,34 @@ def book_results_dir(request: pytest.FixtureRequest, tmp_path_factory) -> Path:
         pytest.fail(
             f"notebooks {', '.join(readers)} read the workflow's datasets, but the book tests "
             "got none: set SLIPGAIT_RESULTS, or make the session fixture `tiny_results` "
-            "(tests/workflow/conftest.py) visible here by moving it to tests/conftest.py"
+            "(tests/conftest.py) available"
         )
     return tmp_path_factory.mktemp("empty_results")
 
 
 @pytest.fixture(scope="session")
 def book_html(book_build: ModuleType, request: pytest.FixtureRequest, tmp_path_factory) -> Path:
-    """HTML folder of the built book (it holds ``index.html``)."""
+    """HTML folder of the built book (it holds ``index.html``).
+
+    In order of preference: ``$SLIPGAIT_BOOK_HTML``; the book that the workflow's last rule
+    built in the tiny end-to-end run (``tiny_workdir/book/_build/html``: built with warnings
+    as errors on config/test.yaml); a fresh build on ``book_results_dir``.
+    """
     given = os.environ.get("SLIPGAIT_BOOK_HTML")
     if given:
         html = Path(given)
         assert (html / "index.html").is_file(), f"SLIPGAIT_BOOK_HTML={html} has no index.html"
         return html
+    try:
+        workdir = Path(request.getfixturevalue("tiny_workdir"))
+    except pytest.FixtureLookupError:
+        workdir = None
+    if workdir is not None:
+        html = workdir / "book" / "_build" / "html"
+        if (html / "index.html").is_file():
+            return html
+        _, proc = request.getfixturevalue("tiny_run")
+        pytest.fail("the tiny workflow run did not build the book:\n" + proc.stderr[-6000:])
     results = request.getfixturevalue("book_results_dir")  # only needed to build
     return book_build.build_book(results, tmp_path_factory.mktemp("book"))
 

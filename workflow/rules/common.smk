@@ -167,3 +167,13 @@ def regions_runtime(wildcards, threads, attempt):
 
 def figures_mem_mb(wildcards, attempt):
     return _mem_mb(config["mesh"]["n_vertices"] * 64, 2, attempt)
+
+
+# points of the diameter vy = 0 scanned for roots at every angle (slipgait.fixed_points)
+FIXED_POINTS_N_GRID = 1001
+
+
+def fixed_points_runtime(wildcards, threads, attempt):
+    # three gaits, one step per (angle, diameter point), plus root refinement and Jacobians
+    steps = 3 * config["alpha"]["count"] * FIXED_POINTS_N_GRID * 1.5
+    return _minutes(steps * _STEP_SECONDS / threads, attempt)

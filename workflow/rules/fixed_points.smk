@@ -3,16 +3,6 @@
 # config's angle grid; independent of the sweep (direct simulation, no mesh).
 #   results_dir/E{energy}/fixed_points.nc, results_dir/E{energy}/figures/fixed_points.png
 
-# points of the diameter vy = 0 scanned for roots at every angle (slipgait.fixed_points)
-FIXED_POINTS_N_GRID = 1001
-
-
-def fixed_points_runtime(wildcards, threads, attempt):
-    # three gaits, one step per (angle, diameter point), plus root refinement and Jacobians
-    steps = 3 * config["alpha"]["count"] * FIXED_POINTS_N_GRID * 1.5
-    return _minutes(steps * _STEP_SECONDS / threads, attempt)
-
-
 rule fixed_points:
     output:
         dataset=f"{RESULTS}/E{{energy}}/fixed_points.nc",

@@ -1,0 +1,32 @@
+# Last stage: the Jupyter Book (book/build.py), built offline with warnings as errors from
+# the notebooks, which read every other stage's outputs. The HTML lands in
+# book/_build/html/ of the working directory.
+
+REPO_DIR = Path(workflow.basedir).resolve().parent
+BOOK_SOURCES = sorted(
+    str(p)
+    for pattern in ("notebooks/*.md", "book/*.md", "book/*.yml", "book/_ext/*.py")
+    for p in REPO_DIR.glob(pattern)
+)
+
+
+rule book:
+    input:
+        targets=final_targets(PER_ENERGY_TARGETS, GLOBAL_TARGETS),
+        sources=BOOK_SOURCES,
+    output:
+        "book/_build/html/index.html",
+    log:
+        f"{RESULTS}/logs/book.log",
+    params:
+        results=RESULTS,
+        energy=config["book_energy"],
+        out="book",
+    threads: 1
+    resources:
+        mem_mb=lambda wildcards, attempt: 4000 * attempt,
+        runtime=lambda wildcards, attempt: 30 * attempt,
+    conda:
+        "../envs/slipgait.yaml"
+    script:
+        "../scripts/book.py"

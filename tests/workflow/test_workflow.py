@@ -177,20 +177,27 @@ def test_claims_output(tiny_results):
 
 
 def test_every_output_records_provenance(tiny_results):
-    files = sorted(tiny_results.rglob("*.nc"))
-    assert len(files) == 3 + N_CHUNKS  # mesh, chunks, maps, regions
-    for path in files:
+    per_energy = sorted(_e820(tiny_results).rglob("*.nc"))
+    names = sorted(p.name for p in per_energy)
+    expected = ["energy_summary.nc", "fixed_points.nc", "maps.nc", "mesh.nc", "regions.nc"]
+    assert names == sorted(expected + [f"maps_{i:03d}.nc" for i in range(N_CHUNKS)])
+    for path in per_energy:
         ds = open_dataset(path)
         for key in PROVENANCE:
             assert key in ds.attrs, f"{path.name} lacks {key}"
         assert params_from_attrs(ds).energy == 820.0
         assert tolerances_from_attrs(ds).rtol == CONFIG["tolerances"]["rtol"]
         assert ds.attrs["git_commit"] != ""
+    # the study joins energies: its per-energy parameters live on the energy dimension
+    study = open_dataset(tiny_results / "energy_study.nc")
+    assert list(study["energy"].values) == [820.0]
+    assert study.attrs["git_commit"] != "" and "slipgait_version" in study.attrs
 
 
 def test_every_job_wrote_its_log(tiny_results):
     logs = _e820(tiny_results) / "logs"
     expected = ["mesh.log", "merge_maps.log", "regions.log", "region_figures.log", "claims.log"]
+    expected += ["fixed_points.log", "energy_summary.log"]
     expected += [f"sweep_{i:03d}.log" for i in range(N_CHUNKS)]
     for name in expected:
         text = (logs / name).read_text()

@@ -1514,7 +1514,8 @@ def open_loop_robustness(
     Returns
     -------
     dict
-        ``sigma``, ``trials``, ``completed_fraction``, ``mean_steps``, ``median_steps``.
+        ``sigma``, ``trials``, ``completed_fraction``, ``mean_steps``, ``median_steps`` and
+        ``completed_steps_histogram`` (trials per number of completed steps).
     """
     rng = np.random.default_rng(seed)
     alphas = np.asarray(alphas_deg, dtype=np.float64)
@@ -1543,6 +1544,7 @@ def open_loop_robustness(
         "completed_fraction": float(np.mean(done == alphas.size)),
         "mean_steps": float(np.mean(done)),
         "median_steps": float(np.median(done)),
+        "completed_steps_histogram": np.bincount(done, minlength=alphas.size + 1).tolist(),
     }
 
 

@@ -84,34 +84,46 @@ from slipgait.mesh import disk_mesh
 from slipgait.params import GAITS, Params, Tolerances, check_alpha_deg, check_gait
 
 if TYPE_CHECKING:
+    import xarray as xr
+
     from slipgait.maps import StepResult, Trajectory
 
 __all__ = [
     "ALPHA_RANGE",
+    "GAIT_COLORS",
     "PAPER_ALPHAS",
     "PAPER_TOKENS",
+    "StepFn",
     "TRANSITION_PAIRS",
     "Branches",
     "ConstructedExample",
     "SearchResult",
     "SectionMaps",
+    "advance",
+    "allowed_chains",
+    "analyse",
     "animate_transition",
     "choose_solution",
     "construct_example",
     "count_transitions",
+    "deepest_branch",
     "direct_branches",
     "direct_step_fn",
     "expand_tokens",
+    "find_obstruction",
     "interpolated_step_fn",
+    "open_loop_robustness",
     "plot_transition_sequence",
     "plot_transition_timeseries",
     "refine_search",
     "replay",
+    "replay_many",
     "scan_step_angle",
     "section_maps",
     "single_digit_variants",
     "transitions",
     "viable_windows",
+    "window_check",
 ]
 
 #: The angles of attack of the paper's example as printed (eq. "angleseq"): (angle [degree],
@@ -916,7 +928,6 @@ def replay(
     params: Params,
     tol: Tolerances,
     reference_states: NDArray | None = None,
-    reference_step_fn: StepFn | None = None,
 ) -> dict[str, Any]:
     """Replay a sequence by direct simulation and compare with a reference path.
 
@@ -927,9 +938,9 @@ def replay(
     alphas_deg, gaits : sequence
         Angle [degree] and gait of each step (as long as each other).
     reference_states : numpy.ndarray, optional
-        States of the reference (e.g. interpolated) path after each step [m, m/s], (n, 2).
-    reference_step_fn : StepFn, optional
-        The reference's step; with ``reference_states`` it gives the one-step error.
+        States of the reference (e.g. interpolated) path after each step [m, m/s], (n, 2);
+        gives the drift and the one-step error (a direct step from each reference state
+        against the next reference state).
 
     Returns
     -------
@@ -999,8 +1010,6 @@ def replay(
                 )
             one.append(entry)
         out["one_step_error"] = one
-        if reference_step_fn is not None:
-            out["reference_method_checked"] = True
     return out
 
 
@@ -1969,7 +1978,7 @@ def _interpolated_record(
             "note": "no branch completes; this is the deepest branch of the medoid of the "
             "deepest initial conditions",
         }
-    rep = replay(r0, vy0, seq[: len(gaits)], gaits, params, tol, states, interp)
+    rep = replay(r0, vy0, seq[: len(gaits)], gaits, params, tol, states)
     if chosen is None and rep["failure"] is None and len(gaits) < n:
         # the simulation took every step the interpolation took: try each gait on the next one
         last = rep["states"][len(gaits) - 1] if gaits else [r0, vy0]
@@ -2026,7 +2035,9 @@ def _disk_frame(ax, params: Params) -> None:
     ax.set_ylabel("vertical velocity $v_y$ [m/s]")
 
 
-def _regions_background(ax, regions, mesh, params: Params, legend: bool) -> None:
+def _regions_background(
+    ax, regions: xr.Dataset, mesh: xr.Dataset, params: Params, legend: bool
+) -> None:
     from matplotlib.patches import Patch
     from matplotlib.tri import Triangulation
 
@@ -2093,7 +2104,11 @@ def _draw_path(ax, r0, vy0, states, gaits, style="-", numbers=True, alpha=1.0, l
 
 
 def plot_transition_sequence(
-    records: Sequence[dict[str, Any]], regions, mesh, params: Params, path: str | Path
+    records: Sequence[dict[str, Any]],
+    regions: xr.Dataset,
+    mesh: xr.Dataset,
+    params: Params,
+    path: str | Path,
 ) -> Path:
     """The paper's Fig. Transition: section paths over the shaded V(2 degree) regions.
 

@@ -1,6 +1,7 @@
 """The paper's 26-step transition example: search, replay, construction, figures
 (rule ``transition_example``)."""
 
+import inspect
 import logging
 
 import numba
@@ -24,6 +25,12 @@ def main(smk) -> None:
     numba.set_num_threads(min(int(smk.threads), numba.config.NUMBA_NUM_THREADS))
     options = dict(smk.params.options)
     LOG.info("options %s", options)
+    known = set(inspect.signature(analyse).parameters) - {"params", "tol", "log", "alphas_deg"}
+    unknown = sorted(set(options) - known)
+    if unknown:
+        raise ValueError(
+            f"unknown transition_example option(s) {unknown}: expected some of {sorted(known)}"
+        )
     records = analyse(params, tol, log=LOG.info, **options)
     provenance = provenance_attrs(params, tol)
     for rec in records:

@@ -24,4 +24,13 @@ sweep:
 regions:
   max_steps: 3
   threads: 1
+transition_example:
+  n_vertices: 3000
+  check_vertices: 2000
+  n_initial: 5000
+  levels: 3
+  pool_initial: 3000
+  scan_branches: 30
+  beam_width: 6
+  field_vertices: 300
 results_dir: results

@@ -255,8 +255,7 @@ def example_json(request) -> list[dict]:
         path = Path(env) / "E820" / "transition_example.json"
     else:
         path = request.getfixturevalue("tiny_results") / "E820" / "transition_example.json"
-    if not path.is_file():
-        pytest.skip(f"{path} does not exist (the transition_example rule did not run)")
+    assert path.is_file(), f"{path} does not exist (the transition_example rule did not run)"
     return read_json(path)
 
 

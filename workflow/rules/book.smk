@@ -19,9 +19,10 @@ rule book:
     log:
         f"{RESULTS}/logs/book.log",
     params:
-        results=RESULTS,
+        # the results folder and the build root (book/ of the working directory)
+        results=lambda wildcards: RESULTS,
         energy=config["book_energy"],
-        out="book",
+        out=lambda wildcards, output: str(Path(output[0]).parents[2]),
     threads: 1
     resources:
         mem_mb=lambda wildcards, attempt: 4000 * attempt,

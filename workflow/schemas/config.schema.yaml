@@ -123,6 +123,21 @@ properties:
         type: integer
         minimum: 1
         default: 2
+  transition_example:
+    description: >-
+      Sizes of the 26-step transition example search (keyword arguments of
+      slipgait.transition_example.analyse); every key is optional.
+    type: object
+    additionalProperties: false
+    properties:
+      n_vertices: {type: integer, minimum: 12, description: Mesh vertices of the fine maps.}
+      check_vertices: {type: integer, minimum: 12, description: Vertices of the impossibility check.}
+      n_initial: {type: integer, minimum: 1, description: Initial conditions tried by interpolation.}
+      levels: {type: integer, minimum: 1, description: Refinement levels of the search.}
+      pool_initial: {type: integer, minimum: 1, description: Initial conditions kept per level.}
+      scan_branches: {type: integer, minimum: 1, description: Branches scanned per step.}
+      beam_width: {type: integer, minimum: 1, description: Beam width of the constructed example.}
+      field_vertices: {type: integer, minimum: 12, description: Vertices of the figure background.}
   results_dir:
     description: Folder of all results, relative to the working directory.
     type: string

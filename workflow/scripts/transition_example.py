@@ -53,6 +53,10 @@ def main(smk) -> None:
         for name in ("paper_corrected_direct", "paper_corrected", "constructed")
         if name in by_name
     ]
+    if not series:
+        # a small search (the test config) may complete nothing: show the partial replay
+        series = sorted(records, key=lambda rec: -rec["completed_steps"])[:1]
+        LOG.info("no completed example: plotting the partial replay of %s", series[0]["name"])
     plot_transition_timeseries(series, params, tol, smk.output.timeseries)
     animated = next(
         (by_name[n] for n in ("paper_corrected_direct", "constructed") if n in by_name),

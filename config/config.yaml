@@ -3,8 +3,10 @@
 # (paper.yaml, energies.yaml) override these keys; see workflow/schemas/config.schema.yaml
 # for the meaning and the allowed values of every key.
 
-# total energies [J]: one results_dir/E{energy}/ folder each
-energies: [820]
+# total energies [J]: one results_dir/E{energy}/ folder each. The paper's 820 J, and one
+# energy either side so that the energy-study chapter has a trend to show
+# (config/energies.yaml is the full study).
+energies: [790, 820, 850]
 # the energy the book shows [J] (one of energies)
 book_energy: 820
 

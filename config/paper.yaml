@@ -3,6 +3,7 @@
 #   snakemake -j2 --configfile config/paper.yaml
 # Overrides config/config.yaml (loaded first); results go to their own folder so the
 # default-resolution results stay valid.
+energies: [820]
 mesh:
   n_vertices: 65896
 alpha:

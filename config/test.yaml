@@ -31,6 +31,6 @@ transition_example:
   levels: 3
   pool_initial: 3000
   scan_branches: 30
-  beam_width: 6
+  beam_width: 24
   field_vertices: 300
 results_dir: results

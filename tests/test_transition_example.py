@@ -308,8 +308,7 @@ def test_json_against_direct_simulation(example_json):
 
 def test_json_constructed_example_well_inside_windows(example_json):
     recs = [r for r in example_json if r["name"] == "constructed"]
-    if not recs:
-        pytest.skip("no constructed example in this run")
+    assert recs, "the workflow built no constructed 26-step example"
     rec = recs[0]
     assert all((t["from"], t["to"]) in te.TRANSITION_PAIRS for t in rec["transitions"])
     prev = np.array([[rec["r0"], rec["vy0"]]] + rec["states"][:-1])

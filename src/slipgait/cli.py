@@ -26,7 +26,8 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _finite(text: str) -> float:
+def finite_number(text: str) -> float:
+    """argparse type: a finite float."""
     try:
         value = float(text)
     except ValueError:
@@ -36,7 +37,8 @@ def _finite(text: str) -> float:
     return value
 
 
-def _positive_int(text: str) -> int:
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
     try:
         value = int(text)
     except ValueError:
@@ -51,19 +53,23 @@ def add_model_options(parser: argparse.ArgumentParser, energy_required: bool = F
     group = parser.add_argument_group("model (paper Table I defaults)")
     group.add_argument(
         "--energy",
-        type=_finite,
+        type=finite_number,
         default=None if energy_required else 820.0,
         required=energy_required,
         help="total energy [J] (default 820)",
     )
-    group.add_argument("--m", type=_finite, default=80.0, help="mass [kg] (default 80)")
+    group.add_argument("--m", type=finite_number, default=80.0, help="mass [kg] (default 80)")
     group.add_argument(
-        "--k", type=_finite, default=15000.0, help="leg stiffness [N/m] (default 15000)"
+        "--k", type=finite_number, default=15000.0, help="leg stiffness [N/m] (default 15000)"
     )
-    group.add_argument("--r0", type=_finite, default=1.0, help="leg rest length [m] (default 1)")
-    group.add_argument("--g", type=_finite, default=9.81, help="gravity [m/s^2] (default 9.81)")
-    group.add_argument("--rtol", type=_finite, default=None, help="integrator rtol")
-    group.add_argument("--atol", type=_finite, default=None, help="integrator atol")
+    group.add_argument(
+        "--r0", type=finite_number, default=1.0, help="leg rest length [m] (default 1)"
+    )
+    group.add_argument(
+        "--g", type=finite_number, default=9.81, help="gravity [m/s^2] (default 9.81)"
+    )
+    group.add_argument("--rtol", type=finite_number, default=None, help="integrator rtol")
+    group.add_argument("--atol", type=finite_number, default=None, help="integrator atol")
 
 
 def params_from(args: argparse.Namespace):
@@ -172,9 +178,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("step", help="one step of a gait from a point of the section")
     p.add_argument("gait", help="R (running), W (walking) or GR (grounded running)")
-    p.add_argument("--r", type=_finite, required=True, help="leg length on the section [m]")
-    p.add_argument("--vy", type=_finite, required=True, help="vertical speed on the section [m/s]")
-    p.add_argument("--alpha", type=_finite, required=True, help="angle of attack [degree]")
+    p.add_argument("--r", type=finite_number, required=True, help="leg length on the section [m]")
+    p.add_argument(
+        "--vy", type=finite_number, required=True, help="vertical speed on the section [m/s]"
+    )
+    p.add_argument("--alpha", type=finite_number, required=True, help="angle of attack [degree]")
     add_model_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=cmd_step)
@@ -183,13 +191,13 @@ def build_parser() -> argparse.ArgumentParser:
     add_model_options(p, energy_required=True)
     p.add_argument(
         "--points",
-        type=_positive_int,
+        type=positive_int,
         required=True,
         help="about this many mesh vertices in the disk",
     )
-    p.add_argument("--alphas", type=_positive_int, required=True, help="number of angles")
-    p.add_argument("--alpha-min", type=_finite, default=55.0, help="[degree] (default 55)")
-    p.add_argument("--alpha-max", type=_finite, default=90.0, help="[degree] (default 90)")
+    p.add_argument("--alphas", type=positive_int, required=True, help="number of angles")
+    p.add_argument("--alpha-min", type=finite_number, default=55.0, help="[degree] (default 55)")
+    p.add_argument("--alpha-max", type=finite_number, default=90.0, help="[degree] (default 90)")
     p.add_argument("--out", required=True, help="output netCDF file (.nc)")
     p.set_defaults(run=cmd_sweep)
 

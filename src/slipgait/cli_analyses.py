@@ -10,33 +10,20 @@ line (or the JSON object with ``ok`` false) and exits with status 1.
 from __future__ import annotations
 
 import argparse
-import math
 
-from .cli import EXTRA_COMMANDS, UsageError, add_model_options, emit_json, params_from
+from .cli import (
+    EXTRA_COMMANDS,
+    UsageError,
+    add_model_options,
+    emit_json,
+    finite_number,
+    params_from,
+    positive_int,
+)
 
 __all__ = ["add_fixed_points_arguments", "add_plan_arguments", "run_fixed_points", "run_plan"]
 
 EXIT_NO_PLAN = 1
-
-
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
-    return value
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {text!r}")
-    return value
 
 
 def _complex(z: complex) -> str:
@@ -50,10 +37,12 @@ def _complex(z: complex) -> str:
 def add_fixed_points_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``slipgait fixed-points``."""
     parser.add_argument("gait", help="R (running), W (walking) or GR (grounded running)")
-    parser.add_argument("--alpha", type=_number, required=True, help="angle of attack [degree]")
+    parser.add_argument(
+        "--alpha", type=finite_number, required=True, help="angle of attack [degree]"
+    )
     parser.add_argument(
         "--grid",
-        type=_count,
+        type=positive_int,
         default=None,
         help="points of the diameter vy = 0 scanned for roots (default 2001)",
     )
@@ -105,9 +94,11 @@ def run_fixed_points(args: argparse.Namespace) -> int:
 
 def add_plan_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``slipgait plan``."""
-    parser.add_argument("--r", type=_number, required=True, help="leg length on the section [m]")
     parser.add_argument(
-        "--vy", type=_number, required=True, help="vertical speed on the section [m/s]"
+        "--r", type=finite_number, required=True, help="leg length on the section [m]"
+    )
+    parser.add_argument(
+        "--vy", type=finite_number, required=True, help="vertical speed on the section [m/s]"
     )
     parser.add_argument("--to", required=True, help="target gait: R, W or GR")
     parser.add_argument(
@@ -117,23 +108,23 @@ def add_plan_arguments(parser: argparse.ArgumentParser) -> None:
         help="current gait: the plan then uses only this gait, then the target gait",
     )
     parser.add_argument(
-        "--max-steps", type=_count, default=6, help="most steps before the goal (default 6)"
+        "--max-steps", type=positive_int, default=6, help="most steps before the goal (default 6)"
     )
     parser.add_argument(
-        "--alpha-min", type=_number, default=55.0, help="smallest angle [degree] (default 55)"
+        "--alpha-min", type=finite_number, default=55.0, help="smallest angle [degree] (default 55)"
     )
     parser.add_argument(
-        "--alpha-max", type=_number, default=90.0, help="largest angle [degree] (default 90)"
+        "--alpha-max", type=finite_number, default=90.0, help="largest angle [degree] (default 90)"
     )
     parser.add_argument(
         "--alpha-step",
-        type=_number,
+        type=finite_number,
         default=0.25,
         help="spacing of the candidate angles [degree] (default 0.25)",
     )
     parser.add_argument(
         "--hold-steps",
-        type=_count,
+        type=positive_int,
         default=25,
         help="constant-alpha steps of the target gait that verify the goal (default 25)",
     )
@@ -144,12 +135,15 @@ def add_plan_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--noise",
-        type=_number,
+        type=finite_number,
         default=None,
         help="Monte Carlo: standard deviation of the angle noise [degree]",
     )
     parser.add_argument(
-        "--trials", type=_count, default=None, help="Monte Carlo: number of trials (default 50)"
+        "--trials",
+        type=positive_int,
+        default=None,
+        help="Monte Carlo: number of trials (default 50)",
     )
     parser.add_argument("--seed", type=int, default=0, help="Monte Carlo: seed (default 0)")
     add_model_options(parser)

@@ -17,8 +17,7 @@ parameters and tolerances.
 
 from __future__ import annotations
 
-import contextlib
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -26,6 +25,7 @@ import xarray as xr
 
 from slipgait.attrs import DATASET_VARIABLES, apply_cf_attrs
 from slipgait.io import provenance_attrs
+from slipgait.maps import numba_threads
 from slipgait.params import Params, Tolerances
 
 __all__ = [
@@ -292,24 +292,6 @@ def maps_dataset(
     return with_provenance(apply_cf_attrs(ds), params, tol)
 
 
-@contextlib.contextmanager
-def _numba_threads(threads: int | None) -> Iterator[None]:
-    if threads is None:
-        yield
-        return
-    import numba
-
-    n = int(threads)
-    if n < 1:
-        raise ValueError(f"threads must be a positive integer, got {threads!r}")
-    old = numba.get_num_threads()
-    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-    try:
-        yield
-    finally:
-        numba.set_num_threads(old)
-
-
 def sweep_maps(
     mesh: xr.Dataset,
     alphas_deg: np.ndarray,
@@ -356,7 +338,7 @@ def sweep_maps(
     r = np.asarray(mesh["r"].values, dtype=np.float64)
     vy = np.asarray(mesh["vy"].values, dtype=np.float64)
     alphas = np.asarray(alphas_deg, dtype=np.float64).reshape(-1)
-    with _numba_threads(threads):
+    with numba_threads(threads):
         out = sweep(r, vy, alphas, params=params, tol=tol, families=tuple(families))
     return maps_dataset(out, mesh, alphas, params, tol)
 

@@ -61,11 +61,10 @@ Coexistence and walk-run transitions (:func:`coexistence_summary`)
 
 from __future__ import annotations
 
-import contextlib
 import datetime as _dt
 import json
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -74,6 +73,7 @@ import xarray as xr
 
 from slipgait.attrs import GAIT_DIM, PAIR_DIM, apply_cf_attrs
 from slipgait.io import open_dataset
+from slipgait.maps import numba_threads
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -364,21 +364,6 @@ def angle_range(intervals: Sequence[tuple[float, float]]) -> tuple[float, float,
     return float(lo.min()), float(hi.max()), float(np.sum(hi - lo))
 
 
-@contextlib.contextmanager
-def _numba_threads(threads: int) -> Iterator[None]:
-    import numba
-
-    n = int(threads)
-    if n < 1:
-        raise ValueError(f"threads must be a positive integer, got {threads!r}")
-    old = numba.get_num_threads()
-    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-    try:
-        yield
-    finally:
-        numba.set_num_threads(old)
-
-
 def plateau_angles(
     regions: xr.Dataset,
     maps: xr.Dataset,
@@ -438,7 +423,7 @@ def plateau_angles(
     alphas = np.asarray(maps["alpha"].values, dtype=np.float64)
     rh, vyh = (np.asarray(v, dtype=np.float64) for v in params.to_hat(r, vy))
     flags = np.zeros((len(GAIT_DIM), alphas.size), dtype=bool)
-    with _numba_threads(threads):
+    with numba_threads(threads):
         for g, gait in enumerate(GAIT_DIM):
             at_cap = np.asarray(regions["steps"].sel(gait=gait).values) >= cap
             if not at_cap.any():

@@ -7,8 +7,9 @@ integer codes into names.
 
 from __future__ import annotations
 
+import contextlib
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +40,7 @@ __all__ = [
     "constant_alpha_steps",
     "trajectory",
     "gait_code",
+    "numba_threads",
 ]
 
 _GAIT_CODES = {"R": GAIT_R, "W": GAIT_W, "GR": GAIT_GR}
@@ -47,6 +49,25 @@ _GAIT_CODES = {"R": GAIT_R, "W": GAIT_W, "GR": GAIT_GR}
 def gait_code(gait: str) -> int:
     """Integer label of a gait name (R -> 1, W -> 2, GR -> 3)."""
     return _GAIT_CODES[check_gait(gait)]
+
+
+@contextlib.contextmanager
+def numba_threads(threads: int | None) -> Iterator[None]:
+    """Run the parallel kernels inside the block on ``threads`` threads (None: unchanged)."""
+    if threads is None:
+        yield
+        return
+    import numba
+
+    n = int(threads)
+    if n < 1:
+        raise ValueError(f"threads must be a positive integer, got {threads!r}")
+    old = numba.get_num_threads()
+    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(old)
 
 
 def _none_if_nan(x: float) -> float | None:

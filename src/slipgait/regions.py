@@ -55,9 +55,6 @@ Transitions, ``transition_alpha`` (pair, point) [degree]
 
 from __future__ import annotations
 
-import contextlib
-from collections.abc import Iterator
-
 import numba
 import numpy as np
 import xarray as xr
@@ -68,6 +65,7 @@ from slipgait.interpolation import (
     interpolate_vertex_field,
     iterate_constant_alpha,
 )
+from slipgait.maps import numba_threads
 
 __all__ = [
     "GAITS",
@@ -559,18 +557,6 @@ def transition_angles(
 # dataset layer
 
 
-@contextlib.contextmanager
-def _numba_threads(threads: int) -> Iterator[None]:
-    if int(threads) < 1:
-        raise ValueError(f"threads must be >= 1, got {threads}")
-    old = numba.get_num_threads()
-    numba.set_num_threads(min(int(threads), numba.config.NUMBA_NUM_THREADS))
-    try:
-        yield
-    finally:
-        numba.set_num_threads(old)
-
-
 def gait_tables(maps: xr.Dataset, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One-step success and image of one gait from a maps dataset.
 
@@ -733,7 +719,7 @@ def compute_regions(
     trans = np.full((len(PAIRS), n_point), np.nan)
     tables = {}
     agreement = {}
-    with _numba_threads(threads):
+    with numba_threads(threads):
         for g, gait in enumerate(GAITS):
             success, r_img, vy_img = gait_tables(maps, gait)
             rh_img, vyh_img = params.to_hat(r_img, vy_img)

@@ -235,7 +235,7 @@ def test_lint_is_clean(tmp_path, run_snakemake):
 @pytest.mark.parametrize(
     "extra, jobs",
     [
-        (None, {"mesh": 1, "sweep_chunk": 8}),
+        (None, {"mesh": 3, "sweep_chunk": 24}),
         ("paper.yaml", {"mesh": 1, "sweep_chunk": 40}),
         ("energies.yaml", {"mesh": 7, "sweep_chunk": 56}),
     ],
@@ -336,11 +336,8 @@ def test_restart_after_a_killed_atomic_write(tiny_workdir, tmp_path, run_snakema
     assert "Nothing to be done" in again.stdout + again.stderr
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
-def test_restart_after_interrupting_a_chunk(tmp_path, sig, run_snakemake, snakemake_command):
-    """Interrupt the workflow while a sweep chunk runs; restart; nothing truncated counts."""
-    workdir = tmp_path / "run"
-    workdir.mkdir()
+def _interrupt_during_a_chunk(workdir, sig, snakemake_command):
+    """Start the workflow, send ``sig`` once a chunk is running; the chunk's path (or None)."""
     proc = subprocess.Popen(
         snakemake_command(workdir, "--cores", "1", "results/E820/maps.nc"),
         cwd=workdir,
@@ -365,8 +362,28 @@ def test_restart_after_interrupting_a_chunk(tmp_path, sig, run_snakemake, snakem
     finally:
         os.killpg(proc.pid, sig)
         proc.wait(timeout=120)
-    if running is None:
-        pytest.fail("the run ended before a chunk could be interrupted")
+    return running
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
+def test_restart_after_interrupting_a_chunk(tmp_path, sig, run_snakemake, snakemake_command):
+    """Interrupt the workflow while a sweep chunk runs; restart; nothing truncated counts."""
+    # The chunk caught running may still finish between the check and the signal; then
+    # nothing was interrupted, so try again in a fresh folder (a few times at most).
+    for attempt in range(3):
+        workdir = tmp_path / f"run{attempt}"
+        workdir.mkdir()
+        running = _interrupt_during_a_chunk(workdir, sig, snakemake_command)
+        if running is None:
+            pytest.fail("the run ended before a chunk could be interrupted")
+        if not (workdir / running).exists():
+            break
+        # it completed: then it is whole (written under a temporary name, then renamed)
+        assert open_dataset(workdir / running).sizes["point"] == N_POINT
+        if sig == signal.SIGKILL:
+            run_snakemake(workdir, "--unlock")
+    else:
+        pytest.fail("every interrupted chunk finished before the signal arrived")
     if sig == signal.SIGKILL:
         # a hard kill leaves Snakemake's lock behind; the one documented step is --unlock
         run_snakemake(workdir, "--unlock")

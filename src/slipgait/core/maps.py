@@ -175,6 +175,40 @@ def finish_on_section(u, model, p, step_time, step_length, gait, out):
     return SUCCESS
 
 
+@njit(cache=True)
+def stance_until_section(u, p, tol, u_end, scratch, sample_dt):
+    """Single stance from ``u`` until the leg is vertical (S); returns (outcome, time, samples).
+
+    The leg reaching r0 first is a lift-off before the section; the body hitting the
+    ground or moving backwards fail as everywhere.
+    """
+    active = np.zeros(single_stance.N_GUARDS, dtype=np.bool_)
+    active[single_stance.LIFTOFF] = True
+    active[single_stance.SECTION] = True
+    active[single_stance.GROUND] = True
+    active[single_stance.BACKWARDS] = True
+    status, event, t, n, _ = integrate_chart(
+        CHART_SINGLE_STANCE,
+        u,
+        p,
+        active,
+        tol,
+        u_end,
+        scratch,
+        sample_dt,
+        np.empty((0, SEGMENT_SIZE)),
+    )
+    if status != EVENT:
+        return integration_outcome(status), t, n
+    if event == single_stance.LIFTOFF:
+        return LIFTOFF_BEFORE_SECTION, t, n
+    if event == single_stance.GROUND:
+        return FELL, t, n
+    if event == single_stance.BACKWARDS:
+        return MOVED_BACKWARDS, t, n
+    return SUCCESS, t, n
+
+
 # ---------------------------------------------------------------- trajectory samples
 
 
@@ -242,30 +276,26 @@ def emit_flight_samples(start, duration, p, t0, foot_old, sample_dt, rec, count)
 
 
 @njit(cache=True)
-def running_liftoff(u_start, p, tol, u_liftoff, scratch, sample_dt):
-    """First stance of R: from S until the leg reaches r0. Returns (outcome, time, n_samples)."""
+def stance_until_liftoff(u_start, p, tol, u_liftoff, scratch, sample_dt, segments):
+    """Single stance from S until the leg reaches r0 (the swing leg is not looked at).
+
+    Returns (outcome, time [s], samples, recorded steps): SUCCESS at lift-off, else the
+    failure. ``segments`` receives the dense output of every step (zero rows for none).
+    """
     active = np.zeros(single_stance.N_GUARDS, dtype=np.bool_)
     active[single_stance.LIFTOFF] = True
     active[single_stance.GROUND] = True
     active[single_stance.BACKWARDS] = True
-    status, event, t, n, _ = integrate_chart(
-        CHART_SINGLE_STANCE,
-        u_start,
-        p,
-        active,
-        tol,
-        u_liftoff,
-        scratch,
-        sample_dt,
-        np.empty((0, SEGMENT_SIZE)),
+    status, event, t, n, n_seg = integrate_chart(
+        CHART_SINGLE_STANCE, u_start, p, active, tol, u_liftoff, scratch, sample_dt, segments
     )
     if status != EVENT:
-        return integration_outcome(status), t, n
+        return integration_outcome(status), t, n, n_seg
     if event == single_stance.GROUND:
-        return FELL, t, n
+        return FELL, t, n, n_seg
     if event == single_stance.BACKWARDS:
-        return MOVED_BACKWARDS, t, n
-    return SUCCESS, t, n
+        return MOVED_BACKWARDS, t, n, n_seg
+    return SUCCESS, t, n, n_seg
 
 
 @njit(cache=True)
@@ -312,36 +342,15 @@ def running_after_liftoff(
                 np.nan,
             )
         return finish_on_section(u, model, p, t_touchdown, foot_new - foot0, GAIT_R, out)
-    active = np.zeros(single_stance.N_GUARDS, dtype=np.bool_)
-    active[single_stance.LIFTOFF] = True
-    active[single_stance.SECTION] = True
-    active[single_stance.GROUND] = True
-    active[single_stance.BACKWARDS] = True
     scratch = np.empty((rec.shape[0], 5))
     u_end = np.empty(4)
-    status, event, t, n, _ = integrate_chart(
-        CHART_SINGLE_STANCE,
-        u,
-        p,
-        active,
-        tol,
-        u_end,
-        scratch,
-        sample_dt,
-        np.empty((0, SEGMENT_SIZE)),
-    )
+    outcome, t, n = stance_until_section(u, p, tol, u_end, scratch, sample_dt)
     if sampling:
         emit_stance_samples(
             scratch, n, CHART_SINGLE_STANCE, p, t0 + t_touchdown, foot_new, np.nan, rec, count
         )
-    if status != EVENT:
-        return fail(out, integration_outcome(status), GAIT_NONE)
-    if event == single_stance.LIFTOFF:
-        return fail(out, LIFTOFF_BEFORE_SECTION, GAIT_NONE)
-    if event == single_stance.GROUND:
-        return fail(out, FELL, GAIT_NONE)
-    if event == single_stance.BACKWARDS:
-        return fail(out, MOVED_BACKWARDS, GAIT_NONE)
+    if outcome != SUCCESS:
+        return fail(out, outcome, GAIT_NONE)
     return finish_on_section(u_end, model, p, t_touchdown + t, foot_new - foot0, GAIT_R, out)
 
 
@@ -361,7 +370,9 @@ def running_map(r, vy, alpha, model, tol, out, rec, count, t0, foot0, sample_dt)
         return fail(out, outcome, GAIT_NONE)
     scratch = np.empty((rec.shape[0], 5))
     u_lo = np.empty(4)
-    outcome, t_lo, n = running_liftoff(u, p, tol, u_lo, scratch, sample_dt)
+    outcome, t_lo, n, _ = stance_until_liftoff(
+        u, p, tol, u_lo, scratch, sample_dt, np.empty((0, SEGMENT_SIZE))
+    )
     if rec.shape[0] > 0:
         emit_stance_samples(scratch, n, CHART_SINGLE_STANCE, p, t0, foot0, np.nan, rec, count)
     if outcome != SUCCESS:
@@ -474,35 +485,14 @@ def double_support_after_touchdown(u_td, t1, model, p, tol, out, rec, count, t0,
         return fail(out, MOVED_BACKWARDS, gait)
 
     # single stance on the front leg until S (the d -> s switch is the identity)
-    active3 = np.zeros(single_stance.N_GUARDS, dtype=np.bool_)
-    active3[single_stance.LIFTOFF] = True
-    active3[single_stance.SECTION] = True
-    active3[single_stance.GROUND] = True
-    active3[single_stance.BACKWARDS] = True
     u_end = np.empty(4)
-    status, event, t3, n, _ = integrate_chart(
-        CHART_SINGLE_STANCE,
-        u_lo,
-        p,
-        active3,
-        tol,
-        u_end,
-        scratch,
-        sample_dt,
-        np.empty((0, SEGMENT_SIZE)),
-    )
+    outcome, t3, n = stance_until_section(u_lo, p, tol, u_end, scratch, sample_dt)
     if sampling:
         emit_stance_samples(
             scratch, n, CHART_SINGLE_STANCE, p, t0 + t1 + t2, foot_new, np.nan, rec, count
         )
-    if status != EVENT:
-        return fail(out, integration_outcome(status), gait)
-    if event == single_stance.LIFTOFF:
-        return fail(out, LIFTOFF_BEFORE_SECTION, gait)
-    if event == single_stance.GROUND:
-        return fail(out, FELL, gait)
-    if event == single_stance.BACKWARDS:
-        return fail(out, MOVED_BACKWARDS, gait)
+    if outcome != SUCCESS:
+        return fail(out, outcome, gait)
     return finish_on_section(u_end, model, p, t1 + t2 + t3, x_to, gait, out)
 
 
@@ -556,7 +546,9 @@ def sweep_running(r, vy, alphas, model, tol, out, outcome):
         first = section_state(r[j], vy[j], model, u)
         t_lo = 0.0
         if first == SUCCESS:
-            first, t_lo, n = running_liftoff(u, p, tol, u_lo, scratch, 0.0)
+            first, t_lo, _, _ = stance_until_liftoff(
+                u, p, tol, u_lo, scratch, 0.0, np.empty((0, SEGMENT_SIZE))
+            )
         for i in range(n_alpha):
             if first != SUCCESS:
                 outcome[i, j] = fail(out[i, j], first, GAIT_NONE)
@@ -579,20 +571,12 @@ def first_stance_segments(u, p, tol, segments, u_end):
     searched afterwards in the recorded steps by :func:`find_swing_touchdown`.
     Returns (outcome if no touchdown happens, end time [s], recorded steps).
     """
-    active = np.zeros(single_stance.N_GUARDS, dtype=np.bool_)
-    active[single_stance.LIFTOFF] = True
-    active[single_stance.GROUND] = True
-    active[single_stance.BACKWARDS] = True
-    status, event, t_end, _, n_seg = integrate_chart(
-        CHART_SINGLE_STANCE, u, p, active, tol, u_end, np.empty((0, 5)), 0.0, segments
+    outcome, t_end, _, n_seg = stance_until_liftoff(
+        u, p, tol, u_end, np.empty((0, 5)), 0.0, segments
     )
-    if status != EVENT:
-        return integration_outcome(status), t_end, n_seg
-    if event == single_stance.GROUND:
-        return FELL, t_end, n_seg
-    if event == single_stance.BACKWARDS:
-        return MOVED_BACKWARDS, t_end, n_seg
-    return LIFTOFF_BEFORE_TOUCHDOWN, t_end, n_seg
+    if outcome == SUCCESS:
+        outcome = LIFTOFF_BEFORE_TOUCHDOWN
+    return outcome, t_end, n_seg
 
 
 @njit(cache=True)

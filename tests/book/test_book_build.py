@@ -114,6 +114,20 @@ def test_toc_lists_the_chapters_in_reading_order(book_build: ModuleType) -> None
     assert book_build.toc_files(book_build.load_toc()) == CHAPTERS
 
 
+def test_every_chapter_of_the_toc_exists_in_the_repository(book_build: ModuleType) -> None:
+    # the build leaves out a missing page instead of failing, so check here that none is
+    missing = []
+    for name in book_build.toc_files(book_build.load_toc()):
+        folder, page = (
+            (REPO_ROOT / "notebooks", name.split("/", 1)[1])
+            if name.startswith("notebooks/")
+            else (book_build.BOOK_DIR, name)
+        )
+        if not any((folder / f"{page}{suffix}").is_file() for suffix in (".md", ".ipynb")):
+            missing.append(name)
+    assert missing == []
+
+
 def test_every_notebook_has_a_place_in_the_toc(book_build: ModuleType) -> None:
     assert book_build.unlisted_notebooks(book_build.load_toc()) == []
 

@@ -10,8 +10,8 @@ import pytest
 import xarray as xr
 
 import slipgait
-from slipgait.claims import CLAIM_IDS, evaluate_claims
-from slipgait.io import write_json
+from slipgait.analyses.claims import CLAIM_IDS, evaluate_claims
+from slipgait.data.io import write_json
 from slipgait.mesh import disk_mesh
 
 CAP = 25

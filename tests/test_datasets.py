@@ -5,8 +5,8 @@ import pytest
 import xarray as xr
 
 from slipgait import OUTCOME_NAMES, Params, Tolerances
-from slipgait.attrs import DATASET_VARIABLES, VARIABLE_ATTRS, apply_cf_attrs, cf_attrs
-from slipgait.datasets import (
+from slipgait.data.attrs import DATASET_VARIABLES, VARIABLE_ATTRS, apply_cf_attrs, cf_attrs
+from slipgait.data.datasets import (
     alpha_grid,
     chunk_alphas,
     chunk_bounds,
@@ -16,9 +16,9 @@ from slipgait.datasets import (
     sweep_maps,
     tolerances_from_attrs,
 )
-from slipgait.io import open_dataset, write_netcdf
+from slipgait.data.io import open_dataset, write_netcdf
+from slipgait.data.paths import energy_tag, format_energy, parse_energy_tag, result_path
 from slipgait.mesh import disk_mesh
-from slipgait.paths import energy_tag, format_energy, parse_energy_tag, result_path
 
 P = Params()
 TOL = Tolerances()

@@ -10,8 +10,9 @@ import xarray as xr
 from scipy.integrate import quad
 
 import slipgait
-from slipgait import attrs, energy_study
-from slipgait.attrs import GAIT_DIM, PAIR_DIM
+from slipgait.analyses import energy_study
+from slipgait.data import attrs
+from slipgait.data.attrs import GAIT_DIM, PAIR_DIM
 from slipgait.mesh import disk_mesh
 
 
@@ -328,7 +329,7 @@ def test_collect_sorts_energies_and_checks_settings(tmp_path):
     a = _synthetic_summary(840.0, [24, 0, 0, 0], False)
     b = _synthetic_summary(800.0, [0, 0, 0, 0], True)
     path = tmp_path / "E840_summary.nc"
-    slipgait.io.write_netcdf(a, path)
+    slipgait.data.io.write_netcdf(a, path)
     study = energy_study.collect_energy_study([path, b])
     np.testing.assert_array_equal(study["energy"].values, [800.0, 840.0])
     assert study["frac_finite_stable"].dims == ("energy", "gait")
@@ -409,8 +410,8 @@ def test_coexistence_summary_needs_the_variables():
 
 @pytest.fixture(scope="module")
 def real_energy():
-    from slipgait.datasets import sweep_maps
-    from slipgait.regions import compute_regions
+    from slipgait.analyses.regions import compute_regions
+    from slipgait.data.datasets import sweep_maps
 
     p = slipgait.Params(energy=820.0)
     tol = slipgait.Tolerances()

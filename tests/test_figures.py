@@ -9,9 +9,9 @@ import pytest
 import xarray as xr
 
 import slipgait
-from slipgait.figures import plot_regions
+from slipgait.data.paths import REGION_FIGURES
 from slipgait.mesh import disk_mesh
-from slipgait.paths import REGION_FIGURES
+from slipgait.plots.regions import plot_regions
 
 _PNG = b"\x89PNG\r\n\x1a\n"
 

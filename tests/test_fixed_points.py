@@ -7,8 +7,7 @@ import pytest
 from reference import reference_gait_step
 
 from slipgait import Params, Tolerances, step
-from slipgait.attrs import DATASET_VARIABLES
-from slipgait.fixed_points import (
+from slipgait.analyses.fixed_points import (
     find_fixed_points,
     fixed_point_at_radius,
     fixed_point_curves,
@@ -17,7 +16,8 @@ from slipgait.fixed_points import (
     section_from_stereo,
     stereo_from_section,
 )
-from slipgait.io import open_dataset, write_netcdf
+from slipgait.data.attrs import DATASET_VARIABLES
+from slipgait.data.io import open_dataset, write_netcdf
 
 P = Params()
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial import Delaunay
 
-from slipgait.interpolation import (
+from slipgait.analyses.interpolation import (
     build_locator,
     interpolate_vertex_field,
     iterate_constant_alpha,

@@ -17,7 +17,7 @@ import xarray as xr  # noqa: E402
 
 import slipgait  # noqa: E402
 from slipgait import Params, Tolerances  # noqa: E402
-from slipgait import io as sio  # noqa: E402
+from slipgait.data import io as sio  # noqa: E402
 
 
 def _dataset():

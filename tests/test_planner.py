@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from slipgait import Params, iterate, step
-from slipgait.planner import GOAL_VY_TOL, Planner
+from slipgait.analyses.planner import GOAL_VY_TOL, Planner
 
 W_FIXED = (0.9762897750679743, 0.0)  # the stable walking fixed point at alpha = 70 deg
 

@@ -7,8 +7,8 @@ import pytest
 import xarray as xr
 
 import slipgait
-from slipgait import regions
-from slipgait.interpolation import build_locator
+from slipgait.analyses import regions
+from slipgait.analyses.interpolation import build_locator
 from slipgait.mesh import disk_mesh
 
 # ---------------------------------------------------------------------------------------------

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from slipgait import GAITS, Params, Tolerances, iterate, step, step_arrays
-from slipgait import transition_example as te
-from slipgait.io import read_json
+from slipgait.analyses import transition_example as te
+from slipgait.data.io import read_json
 
 P = Params()
 TOL = Tolerances()

@@ -23,7 +23,7 @@ import numpy as np
 import xarray as xr
 from scipy.spatial import Delaunay
 
-from slipgait.attrs import apply_cf_attrs
+from slipgait.data.attrs import apply_cf_attrs
 
 if TYPE_CHECKING:
     from slipgait import Params
@@ -165,7 +165,7 @@ def disk_mesh(params: Params, n_vertices: int) -> xr.Dataset:
         corner)): vertex indices, counter-clockwise in (r_hat, vy_hat).
         Attributes ``L`` [m], ``n_boundary`` (the first ``n_boundary`` vertices
         lie on the circle) and the energy [J]. CF attributes come from
-        :mod:`slipgait.attrs`; provenance is added when the file is written.
+        :mod:`slipgait.data.attrs`; provenance is added when the file is written.
 
     Raises
     ------

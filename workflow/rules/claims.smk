@@ -1,5 +1,5 @@
 # Stage 5: the paper's quantitative statements checked against the data
-# (slipgait.claims.evaluate_claims).
+# (slipgait.analyses.claims.evaluate_claims).
 
 
 rule claims:

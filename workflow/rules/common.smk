@@ -10,9 +10,9 @@ import jsonschema
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from slipgait.datasets import alpha_grid, chunk_bounds
+from slipgait.data.datasets import alpha_grid, chunk_bounds
 from slipgait.params import Params, Tolerances
-from slipgait.paths import ENERGY_PATTERN, REGION_FIGURES, format_energy
+from slipgait.data.paths import ENERGY_PATTERN, REGION_FIGURES, format_energy
 
 
 def _config_error(key, message):
@@ -169,7 +169,7 @@ def figures_mem_mb(wildcards, attempt):
     return _mem_mb(config["mesh"]["n_vertices"] * 64, 2, attempt)
 
 
-# points of the diameter vy = 0 scanned for roots at every angle (slipgait.fixed_points)
+# points of the diameter vy = 0 scanned for roots at every angle (slipgait.analyses.fixed_points)
 FIXED_POINTS_N_GRID = 1001
 
 

@@ -1,4 +1,4 @@
-# Stage 6: the energy study (slipgait.energy_study). For every configured energy a summary
+# Stage 6: the energy study (slipgait.analyses.energy_study). For every configured energy a summary
 # of its regions (area fractions of the disk, plateau angles of attack, stable fixed points
 # when the workflow computes them), then one dataset and the figures over all energies:
 #   results_dir/E{energy}/energy_summary.nc   ->   results_dir/energy_study.nc
@@ -8,7 +8,7 @@
 
 import re
 
-from slipgait.energy_study import (
+from slipgait.analyses.energy_study import (
     ENERGY_STUDY,
     ENERGY_STUDY_FIGURES,
     ENERGY_SUMMARY,

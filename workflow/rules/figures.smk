@@ -1,4 +1,4 @@
-# Stage 4: the paper's region figures (slipgait.figures.plot_regions).
+# Stage 4: the paper's region figures (slipgait.plots.regions.plot_regions).
 
 
 rule region_figures:

@@ -1,5 +1,5 @@
 # Stage: symmetric fixed points of the one-step maps R, W and GR on the diameter vy = 0,
-# their eigenvalues and the self-stable angle ranges (slipgait.fixed_points), on the
+# their eigenvalues and the self-stable angle ranges (slipgait.analyses.fixed_points), on the
 # config's angle grid; independent of the sweep (direct simulation, no mesh).
 #   results_dir/E{energy}/fixed_points.nc, results_dir/E{energy}/figures/fixed_points.png
 

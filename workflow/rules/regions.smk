@@ -1,5 +1,5 @@
 # Stage 3: finite stability, viability, one step to the stable set and transition
-# regions on the mesh (slipgait.regions.compute_regions).
+# regions on the mesh (slipgait.analyses.regions.compute_regions).
 
 
 rule regions:

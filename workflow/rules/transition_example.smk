@@ -1,8 +1,8 @@
-# Stage: the paper's 26-step gait-transition example (slipgait.transition_example), at the
+# Stage: the paper's 26-step gait-transition example (slipgait.analyses.transition_example), at the
 # energy the book shows (config book_energy). It tabulates its own maps on a fine mesh at the
 # few angles of the example and reads the regions of that energy only for the figure
 # background. Sizes come from the optional config section transition_example (keyword
-# arguments of slipgait.transition_example.analyse: n_vertices, check_vertices, n_initial,
+# arguments of slipgait.analyses.transition_example.analyse: n_vertices, check_vertices, n_initial,
 # levels, pool_initial, beam_width, field_vertices); the defaults take about 1.5 min on 2 cores.
 #   results_dir/E{book_energy}/transition_example.json
 #   results_dir/E{book_energy}/figures/transition_sequence.png, transition_timeseries.png,

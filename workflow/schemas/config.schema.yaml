@@ -126,7 +126,7 @@ properties:
   transition_example:
     description: >-
       Sizes of the 26-step transition example search (keyword arguments of
-      slipgait.transition_example.analyse); every key is optional.
+      slipgait.analyses.transition_example.analyse); every key is optional.
     type: object
     additionalProperties: false
     properties:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from _wflog import run
 
-from slipgait.paths import BOOK_ENERGY_ENV
+from slipgait.data.paths import BOOK_ENERGY_ENV
 
 LOG = logging.getLogger("slipgait.workflow")
 BUILD = Path(__file__).resolve().parents[2] / "book" / "build.py"

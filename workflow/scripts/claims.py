@@ -5,8 +5,8 @@ import logging
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.claims import evaluate_claims
-from slipgait.io import open_dataset, provenance_attrs, write_json
+from slipgait.analyses.claims import evaluate_claims
+from slipgait.data.io import open_dataset, provenance_attrs, write_json
 
 LOG = logging.getLogger("slipgait.workflow")
 

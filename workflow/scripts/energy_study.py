@@ -10,13 +10,13 @@ from pathlib import Path
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.energy_study import (
+from slipgait.analyses.energy_study import (
     coexistence_summary,
     collect_energy_study,
     summarize_energy,
     write_energy_figures,
 )
-from slipgait.io import open_dataset, write_netcdf
+from slipgait.data.io import open_dataset, write_netcdf
 
 LOG = logging.getLogger("slipgait.workflow")
 

@@ -8,9 +8,13 @@ import numpy as np
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.datasets import alpha_grid
-from slipgait.fixed_points import fixed_point_curves, fixed_points_dataset, plot_fixed_points
-from slipgait.io import save_figure, write_netcdf
+from slipgait.analyses.fixed_points import (
+    fixed_point_curves,
+    fixed_points_dataset,
+    plot_fixed_points,
+)
+from slipgait.data.datasets import alpha_grid
+from slipgait.data.io import save_figure, write_netcdf
 
 LOG = logging.getLogger("slipgait.workflow")
 

@@ -4,8 +4,8 @@ import logging
 
 from _wflog import run
 
-from slipgait.datasets import alpha_grid, merge_maps
-from slipgait.io import open_dataset, write_netcdf
+from slipgait.data.datasets import alpha_grid, merge_maps
+from slipgait.data.io import open_dataset, write_netcdf
 
 LOG = logging.getLogger("slipgait.workflow")
 

@@ -5,8 +5,8 @@ import logging
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.datasets import with_provenance
-from slipgait.io import write_netcdf
+from slipgait.data.datasets import with_provenance
+from slipgait.data.io import write_netcdf
 from slipgait.mesh import disk_mesh
 
 LOG = logging.getLogger("slipgait.workflow")

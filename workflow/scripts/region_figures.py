@@ -6,8 +6,8 @@ from pathlib import Path
 from _wflog import run
 
 from slipgait import Params
-from slipgait.figures import plot_regions
-from slipgait.io import open_dataset
+from slipgait.data.io import open_dataset
+from slipgait.plots.regions import plot_regions
 
 LOG = logging.getLogger("slipgait.workflow")
 

@@ -5,10 +5,10 @@ import logging
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.attrs import apply_cf_attrs
-from slipgait.datasets import with_provenance
-from slipgait.io import open_dataset, write_netcdf
-from slipgait.regions import compute_regions
+from slipgait.analyses.regions import compute_regions
+from slipgait.data.attrs import apply_cf_attrs
+from slipgait.data.datasets import with_provenance
+from slipgait.data.io import open_dataset, write_netcdf
 
 LOG = logging.getLogger("slipgait.workflow")
 

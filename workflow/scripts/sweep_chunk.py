@@ -5,8 +5,8 @@ import logging
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.datasets import chunk_alphas, sweep_maps
-from slipgait.io import open_dataset, write_netcdf
+from slipgait.data.datasets import chunk_alphas, sweep_maps
+from slipgait.data.io import open_dataset, write_netcdf
 
 LOG = logging.getLogger("slipgait.workflow")
 

@@ -8,13 +8,13 @@ import numba
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.io import open_dataset, provenance_attrs, write_json
-from slipgait.transition_example import (
+from slipgait.analyses.transition_example import (
     analyse,
     animate_transition,
     plot_transition_sequence,
     plot_transition_timeseries,
 )
+from slipgait.data.io import open_dataset, provenance_attrs, write_json
 
 LOG = logging.getLogger("slipgait.workflow")
 

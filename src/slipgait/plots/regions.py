@@ -25,8 +25,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.tri import Triangulation  # noqa: E402
 
-from slipgait.io import save_figure  # noqa: E402
-from slipgait.paths import REGION_FIGURES  # noqa: E402
+from slipgait.data.io import save_figure  # noqa: E402
+from slipgait.data.paths import REGION_FIGURES  # noqa: E402
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -107,7 +107,7 @@ def plot_finite_stability(
     Parameters
     ----------
     regions : xarray.Dataset
-        Output of :func:`slipgait.regions.compute_regions`.
+        Output of :func:`slipgait.analyses.regions.compute_regions`.
     mesh : xarray.Dataset
         Its mesh.
     params : slipgait.Params
@@ -170,7 +170,7 @@ def plot_viability(regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: 
     Parameters
     ----------
     regions : xarray.Dataset
-        Output of :func:`slipgait.regions.compute_regions`.
+        Output of :func:`slipgait.analyses.regions.compute_regions`.
     mesh : xarray.Dataset
         Its mesh.
     params : slipgait.Params
@@ -216,7 +216,7 @@ def plot_one_step_to_stable(
     Parameters
     ----------
     regions : xarray.Dataset
-        Output of :func:`slipgait.regions.compute_regions`.
+        Output of :func:`slipgait.analyses.regions.compute_regions`.
     mesh : xarray.Dataset
         Its mesh.
     params : slipgait.Params
@@ -268,7 +268,7 @@ def plot_transitions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, path
     Parameters
     ----------
     regions : xarray.Dataset
-        Output of :func:`slipgait.regions.compute_regions`.
+        Output of :func:`slipgait.analyses.regions.compute_regions`.
     mesh : xarray.Dataset
         Its mesh.
     params : slipgait.Params
@@ -353,7 +353,7 @@ def plot_regions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, outdir: 
     Parameters
     ----------
     regions : xarray.Dataset
-        Output of :func:`slipgait.regions.compute_regions`.
+        Output of :func:`slipgait.analyses.regions.compute_regions`.
     mesh : xarray.Dataset
         Its mesh (same points).
     params : slipgait.Params
@@ -365,7 +365,7 @@ def plot_regions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, outdir: 
     -------
     list of Path
         ``finite_stability.png``, ``viability.png``, ``one_step_to_stable.png``,
-        ``transitions.png`` in ``outdir`` (the names of :data:`slipgait.paths.REGION_FIGURES`).
+        ``transitions.png`` in ``outdir`` (the names of :data:`slipgait.data.paths.REGION_FIGURES`).
 
     Raises
     ------

@@ -74,7 +74,7 @@ def add_model_options(parser: argparse.ArgumentParser, energy_required: bool = F
 
 def params_from(args: argparse.Namespace):
     """:class:`~slipgait.Params` and :class:`~slipgait.Tolerances` from parsed options."""
-    from .params import Params, Tolerances
+    from slipgait.params import Params, Tolerances
 
     params = Params(m=args.m, k=args.k, r0=args.r0, g=args.g, energy=args.energy)
     defaults = Tolerances()
@@ -87,7 +87,7 @@ def params_from(args: argparse.Namespace):
 
 def emit_json(obj) -> None:
     """Print one JSON object on stdout (NaN written as null)."""
-    from .io import _nan_to_none
+    from slipgait.data.io import _nan_to_none
 
     print(json.dumps(_nan_to_none(obj), allow_nan=False))
 
@@ -96,8 +96,8 @@ def emit_json(obj) -> None:
 
 
 def cmd_step(args: argparse.Namespace) -> int:
-    from .maps import step
-    from .params import check_alpha_deg, check_gait
+    from slipgait.maps import step
+    from slipgait.params import check_alpha_deg, check_gait
 
     gait = check_gait(args.gait)
     check_alpha_deg(args.alpha)
@@ -130,7 +130,7 @@ def _check_output_path(path: Path, suffix: str | None = None) -> Path:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     out = _check_output_path(Path(args.out), ".nc")
-    from .params import check_alpha_deg
+    from slipgait.params import check_alpha_deg
 
     lo = check_alpha_deg(args.alpha_min, "--alpha-min")
     hi = check_alpha_deg(args.alpha_max, "--alpha-max")
@@ -139,10 +139,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     params, tol = params_from(args)
     import numpy as np
 
-    from .datasets import maps_dataset
-    from .io import write_netcdf
-    from .maps import sweep
-    from .mesh import disk_mesh
+    from slipgait.data.datasets import maps_dataset
+    from slipgait.data.io import write_netcdf
+    from slipgait.maps import sweep
+    from slipgait.mesh import disk_mesh
 
     mesh = disk_mesh(params, args.points)
     alphas = np.linspace(lo, hi, args.alphas)
@@ -167,7 +167,7 @@ EXTRA_COMMANDS: dict[str, tuple[Callable, Callable]] = {}
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from slipgait import __version__
 
     parser = _Parser(
         prog="slipgait",
@@ -211,7 +211,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``slipgait`` console script."""
     try:
-        from . import cli_analyses  # noqa: F401  (registers fixed-points and plan)
+        from slipgait.cli import analyses  # noqa: F401  (registers fixed-points and plan)
     except ImportError:
         pass
     try:

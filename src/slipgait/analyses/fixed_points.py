@@ -904,8 +904,8 @@ def fixed_points_dataset(curves: FixedPointCurves, params: Params, tol: Toleranc
     """
     import xarray as xr
 
-    from slipgait.attrs import apply_cf_attrs
-    from slipgait.io import provenance_attrs
+    from slipgait.data.attrs import apply_cf_attrs
+    from slipgait.data.io import provenance_attrs
 
     dims3 = ("gait", "branch", "alpha")
     vy = np.where(np.isfinite(curves.r), 0.0, np.nan)

@@ -7,7 +7,8 @@ reaches a fixed point of the target gait, where constant-alpha steps of that gai
 Definitions (the exact choices; the book repeats them)
 ------------------------------------------------------
 Target set
-    The symmetric fixed points (r*, 0) of the target gait (:mod:`slipgait.fixed_points`) over
+    The symmetric fixed points (r*, 0) of the target gait (:mod:`slipgait.analyses.fixed_points`)
+    over
     the planner's angle grid: a curve on the diameter vy = 0 of the disk. Its *stable* part
     (all eigenvalues inside the unit circle) is preferred; a gait without stable fixed points
     at this energy can still be reached on its unstable part unless ``require_stable`` is set,
@@ -15,7 +16,7 @@ Target set
 Goal
     A step whose image x' = (r', vy') has vy' = 0 (the landing angle is refined by Brent's
     method to |vy'| ~ 1e-12 m/s) and whose r' is a fixed point of the target gait at some angle
-    alpha* (solved by :func:`slipgait.fixed_points.fixed_point_at_radius`), verified by
+    alpha* (solved by :func:`slipgait.analyses.fixed_points.fixed_point_at_radius`), verified by
     ``hold_steps`` steps of the target gait at the constant angle alpha* from x'.
 Margin
     For a step of gait g at the state x with angle alpha: the viable window is the interval of
@@ -56,7 +57,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import brentq
 
-from slipgait.fixed_points import fixed_point_at_radius, fixed_point_curves, map_jacobian
+from slipgait.analyses.fixed_points import fixed_point_at_radius, fixed_point_curves, map_jacobian
 from slipgait.maps import iterate, step, step_arrays
 from slipgait.params import GAITS, Params, Tolerances, check_alpha_deg, check_gait
 

@@ -8,7 +8,8 @@ at which energies a transition between them is possible.
 Definitions (the exact choices; the book's energy-study chapter repeats them)
 ---------------------------------------------------------------------------
 Area fraction of the disk
-    Every region of :mod:`slipgait.regions` is a set of mesh vertices. Its size is the integral
+    Every region of :mod:`slipgait.analyses.regions` is a set of mesh vertices. Its size is the
+    integral
     over the energy disk (hat coordinates, where the disk is round) of the piecewise-linear
     interpolant, on the mesh triangles, of the region's 0/1 indicator, divided by the area of
     the meshed disk. That integral is the sum of the vertex weights ``w_i`` of the region's
@@ -48,7 +49,7 @@ Area fraction of the disk
     From the fixed points of the one-step maps (``fixed_points.nc`` of the energy, when the
     workflow computes it; ``has_fixed_points`` says whether it did): the angle intervals with a
     linearly stable fixed point (:func:`self_stable_ranges`: the bisection-refined intervals
-    of :mod:`slipgait.fixed_points` where recorded, else runs of grid angles with
+    of :mod:`slipgait.analyses.fixed_points` where recorded, else runs of grid angles with
     ``stable == 1``); their smallest and largest end and their total length [degree]. NaN where
     no stable fixed point was found or there is no fixed-points dataset.
 Coexistence and walk-run transitions (:func:`coexistence_summary`)
@@ -71,8 +72,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import xarray as xr
 
-from slipgait.attrs import GAIT_DIM, PAIR_DIM, apply_cf_attrs
-from slipgait.io import open_dataset
+from slipgait.data.attrs import GAIT_DIM, PAIR_DIM, apply_cf_attrs
+from slipgait.data.io import open_dataset
 from slipgait.maps import numba_threads
 
 if TYPE_CHECKING:
@@ -240,7 +241,7 @@ def region_sizes(
     Parameters
     ----------
     regions : xarray.Dataset
-        Output of :func:`slipgait.regions.compute_regions`: ``steps``, ``viability``,
+        Output of :func:`slipgait.analyses.regions.compute_regions`: ``steps``, ``viability``,
         ``alpha_to_stable`` (gait, point) and ``transition_alpha`` (pair, point).
     mesh : xarray.Dataset
         The mesh the regions were computed on.
@@ -406,7 +407,7 @@ def plateau_angles(
         If maps and regions have other points, or ``first_batch`` is not positive.
     """
     from slipgait import constant_alpha_steps
-    from slipgait.regions import gait_tables
+    from slipgait.analyses.regions import gait_tables
 
     if int(first_batch) < 1:
         raise ValueError(f"first_batch must be a positive integer, got {first_batch!r}")
@@ -491,7 +492,8 @@ def self_stable_angles(fixed_points: xr.Dataset) -> tuple[np.ndarray, np.ndarray
 def self_stable_ranges(fixed_points: xr.Dataset) -> dict[str, list[tuple[float, float]]]:
     """Angle intervals with a linearly stable fixed point, per gait.
 
-    The fixed-points dataset of :func:`slipgait.fixed_points.fixed_points_dataset` records the
+    The fixed-points dataset of :func:`slipgait.analyses.fixed_points.fixed_points_dataset` records
+    the
     intervals refined by bisection in its global attributes ``self_stable_ranges_{gait}`` (JSON
     list of ``[alpha_min, alpha_max]`` [degree]); they are used where present. Otherwise the
     intervals are the runs of consecutive grid angles of :func:`self_stable_angles`.
@@ -556,7 +558,7 @@ def summarize_energy(
     Parameters
     ----------
     regions : xarray.Dataset
-        Regions of the energy (:func:`slipgait.regions.compute_regions`).
+        Regions of the energy (:func:`slipgait.analyses.regions.compute_regions`).
     mesh : xarray.Dataset
         Its mesh.
     maps : xarray.Dataset
@@ -577,16 +579,16 @@ def summarize_energy(
     -------
     xarray.Dataset
         Scalar coordinate ``energy`` [J]; dims ``gait``, ``pair``, ``alpha``; the variables of
-        the module docstring, with CF attributes from :mod:`slipgait.attrs`, the provenance
+        the module docstring, with CF attributes from :mod:`slipgait.data.attrs`, the provenance
         global attributes and ``max_steps``.
 
     Raises
     ------
     ValueError
         If the inputs do not belong together (points, energy) or lack a variable, or a
-        variable has no CF attributes in :mod:`slipgait.attrs`.
+        variable has no CF attributes in :mod:`slipgait.data.attrs`.
     """
-    from slipgait.datasets import with_provenance
+    from slipgait.data.datasets import with_provenance
 
     cap = _max_steps(regions, max_steps)
     for name, ds in (("regions", regions), ("mesh", mesh), ("maps", maps)):
@@ -660,7 +662,7 @@ def collect_energy_study(summaries: Sequence[str | Path | xr.Dataset]) -> xr.Dat
     -------
     xarray.Dataset
         Dims ``energy`` (increasing), ``gait``, ``pair``, ``alpha``; every variable of the
-        summaries with ``energy`` prepended; CF attributes from :mod:`slipgait.attrs`; global
+        summaries with ``energy`` prepended; CF attributes from :mod:`slipgait.data.attrs`; global
         attributes: the parameters shared by all energies (``param_m``, ``param_k``,
         ``param_r0``, ``param_g``), the tolerances, ``max_steps``, ``slipgait_version``,
         ``git_commit``, ``created`` and ``energy_git_commits`` (commits of the summaries).
@@ -671,7 +673,8 @@ def collect_energy_study(summaries: Sequence[str | Path | xr.Dataset]) -> xr.Dat
         If there are no summaries, an energy repeats, or they differ in parameters other than
         the energy, tolerances, ``max_steps``, gaits, pairs or angle grid.
     """
-    from slipgait import __version__, io
+    from slipgait import __version__
+    from slipgait.data import io
 
     if len(summaries) == 0:
         raise ValueError("no energy summaries to collect")
@@ -954,7 +957,7 @@ def write_energy_figures(study: xr.Dataset, folder: str | Path) -> list[Path]:
     list of Path
         The files written, in the order of :data:`ENERGY_STUDY_FIGURES`.
     """
-    from slipgait.io import save_figure
+    from slipgait.data.io import save_figure
 
     plots = dict(zip(ENERGY_STUDY_FIGURES, (plot_energy_study, plot_energy_angles), strict=True))
     return [save_figure(plot(study), Path(folder) / name) for name, plot in plots.items()]

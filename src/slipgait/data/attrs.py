@@ -306,7 +306,7 @@ def cf_attrs(name: str) -> dict[str, Any]:
         entry = VARIABLE_ATTRS[name]
     except KeyError:
         raise ValueError(
-            f"variable {name!r} has no CF attributes in slipgait.attrs.VARIABLE_ATTRS"
+            f"variable {name!r} has no CF attributes in slipgait.data.attrs.VARIABLE_ATTRS"
         ) from None
     return {
         key: (list(value) if isinstance(value, list) else value) for key, value in entry.items()
@@ -338,7 +338,7 @@ def apply_cf_attrs(ds: xr.Dataset) -> xr.Dataset:
     missing = sorted(str(name) for name in ds.variables if name not in VARIABLE_ATTRS)
     if missing:
         raise ValueError(
-            "variables without CF attributes in slipgait.attrs.VARIABLE_ATTRS: "
+            "variables without CF attributes in slipgait.data.attrs.VARIABLE_ATTRS: "
             + ", ".join(missing)
         )
     out = ds.copy(deep=False)

@@ -94,7 +94,7 @@ def evaluate_claims(maps: xr.Dataset, regions: xr.Dataset, params: Params) -> li
     maps : xarray.Dataset
         One-step maps (for the angle grid).
     regions : xarray.Dataset
-        Output of :func:`slipgait.regions.compute_regions` for the same mesh.
+        Output of :func:`slipgait.analyses.regions.compute_regions` for the same mesh.
     params : slipgait.Params
         Model parameters of that energy.
 

@@ -19,7 +19,8 @@ Finite stability, ``steps`` (gait, point)
 Finite stability by interpolation, ``steps_interp`` (gait, point)
     The same maximum, but the steps after the first are taken with the paper's linear
     interpolation of the tabulated one-step map inside the mesh triangles
-    (:func:`slipgait.interpolation.iterate_constant_alpha`): a point whose triangle has a vertex
+    (:func:`slipgait.analyses.interpolation.iterate_constant_alpha`): a point whose triangle has a
+    vertex
     that failed at that angle fails (conservative rule). The agreement with ``steps`` is stored in
     the attributes of ``steps_interp`` (fraction of points equal, within one step, mean signed
     difference, per gait).
@@ -59,7 +60,7 @@ import numba
 import numpy as np
 import xarray as xr
 
-from slipgait.interpolation import (
+from slipgait.analyses.interpolation import (
     TriangleLocator,
     build_locator,
     interpolate_vertex_field,
@@ -681,14 +682,14 @@ def compute_regions(
         Dims ``gait`` (R, W, GR), ``pair`` (R->GR, GR->W, W->GR, W->R) and ``point``; variables
         ``steps``, ``steps_interp``, ``viability``, ``viability_alpha_min``,
         ``viability_alpha_max``, ``alpha_to_stable``, ``vy_after_stable_step``,
-        ``transition_alpha``, with CF attributes from :mod:`slipgait.attrs`.
+        ``transition_alpha``, with CF attributes from :mod:`slipgait.data.attrs`.
 
     Raises
     ------
     ValueError
         If ``max_steps`` or ``threads`` is out of range, or maps and mesh do not match.
     """
-    from slipgait.attrs import apply_cf_attrs
+    from slipgait.data.attrs import apply_cf_attrs
 
     max_steps = int(max_steps)
     if not 1 <= max_steps <= np.iinfo(np.int16).max:

@@ -59,7 +59,7 @@ CHUNKS_DIR = "chunks"
 FIGURES_DIR = "figures"
 LOGS_DIR = "logs"
 
-#: The figures :func:`slipgait.figures.plot_regions` writes into ``figures/``.
+#: The figures :func:`slipgait.plots.regions.plot_regions` writes into ``figures/``.
 REGION_FIGURES = (
     "finite_stability.png",
     "viability.png",

@@ -6,8 +6,8 @@ double-support step D_alpha (whose label says W or GR), as returned by
 :func:`slipgait.sweep`: image ``*_r``, ``*_vy``, ``*_vx`` on S, ``*_outcome`` code,
 ``*_step_time``, ``*_step_length``, ``*_energy_error``, and ``D_gait``. The point
 coordinates ``r``, ``vy``, ``r_hat``, ``vy_hat`` come from the mesh. CF
-attributes come from :mod:`slipgait.attrs` and the global attributes from
-:func:`slipgait.io.provenance_attrs`.
+attributes come from :mod:`slipgait.data.attrs` and the global attributes from
+:func:`slipgait.data.io.provenance_attrs`.
 
 The workflow sweeps the angle grid in contiguous chunks (:func:`chunk_bounds`),
 one dataset per chunk, and joins them with :func:`merge_maps`, which checks that
@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from slipgait.attrs import DATASET_VARIABLES, apply_cf_attrs
-from slipgait.io import provenance_attrs
+from slipgait.data.attrs import DATASET_VARIABLES, apply_cf_attrs
+from slipgait.data.io import provenance_attrs
 from slipgait.maps import numba_threads
 from slipgait.params import Params, Tolerances
 
@@ -173,7 +173,7 @@ def with_provenance(ds: xr.Dataset, params: Params, tol: Tolerances, **extra: An
     -------
     xarray.Dataset
         Shallow copy; existing global attributes are kept unless overwritten by
-        :func:`slipgait.io.provenance_attrs` or ``extra``.
+        :func:`slipgait.data.io.provenance_attrs` or ``extra``.
     """
     out = ds.copy(deep=False)
     out.attrs = {**ds.attrs, **provenance_attrs(params, tol), **extra}
@@ -266,7 +266,7 @@ def maps_dataset(
     ------
     ValueError
         If an array does not have shape (n_alpha, n_point), or a variable has no
-        CF attributes in :mod:`slipgait.attrs`.
+        CF attributes in :mod:`slipgait.data.attrs`.
     """
     alphas = np.asarray(alphas_deg, dtype=np.float64).reshape(-1)
     n_point = int(mesh.sizes["point"])

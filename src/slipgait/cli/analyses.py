@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 
-from .cli import (
+from slipgait.cli.main import (
     EXTRA_COMMANDS,
     UsageError,
     add_model_options,
@@ -52,8 +52,8 @@ def add_fixed_points_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_fixed_points(args: argparse.Namespace) -> int:
     """symmetric fixed points of a gait map at one angle, with eigenvalues and stability"""
-    from .fixed_points import DEFAULT_GRID, find_fixed_points
-    from .params import check_alpha_deg, check_gait
+    from slipgait.analyses.fixed_points import DEFAULT_GRID, find_fixed_points
+    from slipgait.params import check_alpha_deg, check_gait
 
     gait = check_gait(args.gait)
     alpha = check_alpha_deg(args.alpha)
@@ -181,8 +181,8 @@ def _print_plan(plan, params) -> None:
 
 def run_plan(args: argparse.Namespace) -> int:
     """plan an angle sequence from a section point to a fixed point of a target gait"""
-    from .params import check_alpha_deg, check_gait
-    from .planner import Planner
+    from slipgait.analyses.planner import Planner
+    from slipgait.params import check_alpha_deg, check_gait
 
     to = check_gait(args.to)
     from_gait = check_gait(args.from_gait) if args.from_gait is not None else None

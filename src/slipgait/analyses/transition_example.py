@@ -24,10 +24,12 @@ Gait of a step
     label. A **transition** is a step whose gait differs from the previous step's; the first step
     is not a transition. Step numbers are 1-based: step k applies ``alphas[k - 1]``.
 Interpolated step (the paper's method)
-    The point is located in the mesh (hat coordinates, :func:`slipgait.interpolation.locate`);
+    The point is located in the mesh (hat coordinates,
+    :func:`slipgait.analyses.interpolation.locate`);
     the step of gait g at the tabulated angle succeeds iff all three vertices of its triangle
     succeeded with gait g at that angle (the conservative rule of
-    :func:`slipgait.interpolation.iterate_constant_alpha`: a linear interpolant of the map exists
+    :func:`slipgait.analyses.interpolation.iterate_constant_alpha`: a linear interpolant of the map
+    exists
     only where the three vertex images exist, as MATLAB's triangle interpolation returns NaN when
     a vertex value is NaN), and the image is the barycentric combination of the vertex images.
     Every step is interpolated, the first one included (initial conditions are arbitrary points).
@@ -77,8 +79,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from slipgait.analyses.interpolation import (
+    TriangleLocator,
+    build_locator,
+    interpolate_vertex_field,
+    locate,
+)
 from slipgait.core.outcomes import OUTCOME_NAMES
-from slipgait.interpolation import TriangleLocator, build_locator, interpolate_vertex_field, locate
 from slipgait.maps import iterate, step_arrays, sweep, trajectory
 from slipgait.mesh import disk_mesh
 from slipgait.params import GAITS, Params, Tolerances, check_alpha_deg, check_gait
@@ -2131,7 +2138,7 @@ def plot_transition_sequence(
     -------
     Path
     """
-    from slipgait.io import save_figure
+    from slipgait.data.io import save_figure
 
     plt = _pyplot()
     n = len(records)
@@ -2194,7 +2201,7 @@ def plot_transition_timeseries(
     -------
     Path
     """
-    from slipgait.io import save_figure
+    from slipgait.data.io import save_figure
 
     plt = _pyplot()
     n = len(records)
@@ -2265,7 +2272,7 @@ def animate_transition(
     """
     import matplotlib.animation as animation
 
-    from slipgait.io import atomic_path
+    from slipgait.data.io import atomic_path
 
     plt = _pyplot()
     tr = _trajectory_of(rec, params, tol, dt=1.0 / fps)

@@ -1,0 +1,1 @@
+"""Analyses built on the one-step maps: regions, fixed points, planner, claims."""

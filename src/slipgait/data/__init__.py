@@ -1,0 +1,1 @@
+"""Data layer: CF attributes, provenance, datasets, atomic I/O and result paths."""

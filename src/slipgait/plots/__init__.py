@@ -1,0 +1,1 @@
+"""Figures: one style for every plot of the package."""

@@ -1,0 +1,159 @@
+"""The one definition of every term the regions, claims, energy study and book share.
+
+Each term of the paper's Results that more than one module measures is defined here once,
+as a constant or a small function, and every other module (and the book) uses it from here.
+
+Stable set
+    The paper's E_inf neighbourhood of Fig. OneStepRegion: points of the section S with
+    ``|vy| < STABLE_VY_TOL`` = 1e-3 m/s (:func:`in_stable_set`).
+V(2 degree)
+    Points whose longest run of successful grid angles is at least ``VIABILITY_THRESHOLD``
+    = 2 degree wide (:func:`is_viable`): the objective regions of Fig. TransRegion.
+Plateau (the stand-in for E_inf)
+    A vertex is *at the cap* (on the plateau) if it makes ``max_steps`` consecutive steps of
+    a gait under some constant angle (:func:`at_cap`); the paper's cap is
+    ``PAPER_MAX_STEPS`` = 25. A gait *has a plateau* at a grid angle if at least one mesh
+    vertex is at the cap under that angle.
+Fraction of the disk (area-weighted on the mesh)
+    The size of a set of mesh vertices is the integral over the energy disk (hat coordinates,
+    where the disk is round) of the piecewise-linear interpolant, on the mesh triangles, of
+    the set's 0/1 indicator, divided by the meshed disk's area: the sum of the lumped vertex
+    areas (:func:`vertex_areas`) of its vertices over their total (:func:`disk_fraction`).
+    It is in [0, 1] and the whole disk is 1; it is not the share of vertices, which over-counts
+    the boundary circle, whose vertices are denser than the interior's.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "PAPER_MAX_STEPS",
+    "STABLE_VY_TOL",
+    "VIABILITY_THRESHOLD",
+    "at_cap",
+    "disk_fraction",
+    "disk_fraction_below",
+    "in_stable_set",
+    "is_viable",
+    "vertex_areas",
+]
+
+#: Neighbourhood of the stable set: |vy| below this on the section [m/s].
+STABLE_VY_TOL = 1e-3
+
+#: Width of the viable window that makes V(2 degree) [degree].
+VIABILITY_THRESHOLD = 2.0
+
+#: The paper's cap on the steps counted under a constant angle [-].
+PAPER_MAX_STEPS = 25
+
+
+def in_stable_set(vy: ArrayLike, tol: float = STABLE_VY_TOL) -> NDArray[np.bool_]:
+    """True where a section point lies in the stable set ``|vy| < tol`` [m/s]."""
+    return np.abs(np.asarray(vy, dtype=np.float64)) < tol
+
+
+def is_viable(viability: ArrayLike, threshold: float = VIABILITY_THRESHOLD) -> NDArray[np.bool_]:
+    """True where the viable window [degree] is at least ``threshold`` wide (NaN is not)."""
+    v = np.asarray(viability, dtype=np.float64)
+    return np.nan_to_num(v, nan=-np.inf) >= threshold
+
+
+def at_cap(steps: ArrayLike, max_steps: int) -> NDArray[np.bool_]:
+    """True where a step count [-] reached the cap ``max_steps`` (the plateau)."""
+    return np.asarray(steps) >= int(max_steps)
+
+
+def vertex_areas(r_hat: ArrayLike, vy_hat: ArrayLike, triangles: ArrayLike) -> NDArray[np.float64]:
+    """Lumped areas of the mesh vertices in hat coordinates.
+
+    Parameters
+    ----------
+    r_hat, vy_hat : array_like
+        Vertex coordinates [m], shape (n_point,).
+    triangles : array_like
+        Vertex indices of the triangles, shape (n_triangle, 3).
+
+    Returns
+    -------
+    numpy.ndarray
+        Weight of each vertex, one third of the area of every triangle it belongs to [m^2],
+        shape (n_point,). The weights sum to the area of the meshed disk; the integral of a
+        piecewise-linear field over the mesh is the weighted sum of its vertex values.
+
+    Raises
+    ------
+    ValueError
+        If ``triangles`` is not (n, 3) or names a vertex index out of range.
+    """
+    x = np.asarray(r_hat, dtype=np.float64)
+    y = np.asarray(vy_hat, dtype=np.float64)
+    tri = np.asarray(triangles, dtype=np.int64)
+    if tri.ndim != 2 or tri.shape[1] != 3:
+        raise ValueError(f"mesh triangles must have shape (n, 3), got {tri.shape}")
+    if tri.size and (tri.min() < 0 or tri.max() >= x.size):
+        raise ValueError("mesh triangles name a vertex index outside 0..n_point-1")
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    area = 0.5 * np.abs((x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a]))
+    weights = np.zeros(x.size, dtype=np.float64)
+    for corner in (a, b, c):
+        np.add.at(weights, corner, area / 3.0)
+    return weights
+
+
+def disk_fraction(member: ArrayLike, weights: ArrayLike) -> float:
+    """Area-weighted fraction of the disk covered by a set of mesh vertices.
+
+    Parameters
+    ----------
+    member : array_like of bool
+        Membership of each vertex, shape (n_point,).
+    weights : array_like
+        Lumped vertex areas (:func:`vertex_areas`) [m^2], shape (n_point,).
+
+    Returns
+    -------
+    float
+        Fraction in [0, 1]; NaN for an empty mesh.
+    """
+    w = np.asarray(weights, dtype=np.float64)
+    m = np.asarray(member, dtype=bool)
+    if m.shape != w.shape:
+        raise ValueError(f"membership has shape {m.shape} but the weights have {w.shape}")
+    total = float(w.sum())
+    return float(w[m].sum() / total) if total > 0.0 else float("nan")
+
+
+def disk_fraction_below(L: float, x_max: float) -> float:  # noqa: N803 - the paper's symbol
+    """Exact area fraction of the disk of radius L where the first coordinate is below x_max.
+
+    Parameters
+    ----------
+    L : float
+        Disk radius [m] (> 0).
+    x_max : float
+        Bound on the first hat coordinate [m] (for r < r0: x_max = m g / k).
+
+    Returns
+    -------
+    float
+        Fraction of the disk ``x^2 + y^2 <= L^2`` with ``x < x_max``, in [0, 1].
+
+    Raises
+    ------
+    ValueError
+        If L is not finite and positive.
+    """
+    if not (math.isfinite(L) and L > 0.0):
+        raise ValueError(f"disk radius L must be finite and positive, got {L!r}")
+    d = float(x_max)
+    if d >= L:
+        return 1.0
+    if d <= -L:
+        return 0.0
+    segment = L * L * math.acos(d / L) - d * math.sqrt(L * L - d * d)  # part with x >= d
+    return 1.0 - segment / (math.pi * L * L)

@@ -20,7 +20,8 @@ from .maps import (
     sweep,
     trajectory,
 )
-from .params import GAITS, Params, Tolerances
+from .params import Params, Tolerances
+from .vocabulary import GAITS, TRANSITION_PAIRS, Family, Gait, GaitPair, Outcome
 
 try:
     __version__ = version("slipgait")
@@ -29,6 +30,11 @@ except PackageNotFoundError:  # running from a source tree without installation
 
 __all__ = [
     "GAITS",
+    "TRANSITION_PAIRS",
+    "Family",
+    "Gait",
+    "GaitPair",
+    "Outcome",
     "GAIT_NAMES",
     "OUTCOME_DESCRIPTIONS",
     "OUTCOME_NAMES",

@@ -17,17 +17,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from .core import layout
 from .core import maps as kernels
-from .core.outcomes import (
-    CHART_NAMES,
-    GAIT_GR,
-    GAIT_NAMES,
-    GAIT_R,
-    GAIT_W,
-    OUTCOME_NAMES,
-    SUCCESS,
-    WRONG_GAIT,
-)
+from .core.outcomes import CHART_NAMES, GAIT_NAMES, OUTCOME_NAMES
 from .params import Params, Tolerances, check_alpha_deg, check_gait
+from .vocabulary import Family, Gait, Outcome
 
 __all__ = [
     "StepResult",
@@ -43,12 +35,10 @@ __all__ = [
     "numba_threads",
 ]
 
-_GAIT_CODES = {"R": GAIT_R, "W": GAIT_W, "GR": GAIT_GR}
-
 
 def gait_code(gait: str) -> int:
     """Integer label of a gait name (R -> 1, W -> 2, GR -> 3)."""
-    return _GAIT_CODES[check_gait(gait)]
+    return Gait.parse(gait).code
 
 
 @contextlib.contextmanager
@@ -112,7 +102,7 @@ class StepResult:
     @classmethod
     def from_buffer(cls, requested: int, code: int, out: NDArray) -> StepResult:
         label = int(out[layout.OUT_GAIT]) if math.isfinite(out[layout.OUT_GAIT]) else 0
-        ok = code == SUCCESS
+        ok = code == Outcome.SUCCESS
         return cls(
             ok=ok,
             outcome=int(code),
@@ -364,12 +354,12 @@ def gait_view(maps: dict[str, NDArray], gait: str) -> dict[str, NDArray]:
     """
     gait = check_gait(gait)
     keys = ("r", "vy", "vx", "outcome", "step_time", "step_length", "energy_error")
-    if gait == "R":
+    if Gait.parse(gait).family is Family.R:
         return {k: np.asarray(maps[f"R_{k}"]) for k in keys}
     label = np.asarray(maps["D_gait"])
     outcome = np.asarray(maps["D_outcome"]).copy()
-    wrong = (outcome == SUCCESS) & (label != _GAIT_CODES[gait])
-    outcome[wrong] = WRONG_GAIT
+    wrong = (outcome == Outcome.SUCCESS) & (label != Gait.parse(gait).code)
+    outcome[wrong] = Outcome.WRONG_GAIT
     view = {"outcome": outcome}
     for k in keys:
         if k != "outcome":

@@ -15,11 +15,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .core import layout
+from .vocabulary import GAITS, Gait
 
 __all__ = ["Params", "Tolerances", "GAITS", "check_gait", "check_alpha_deg"]
-
-#: Gaits the package knows, in the order of the datasets' ``gait`` dimension.
-GAITS = ("R", "W", "GR")
 
 
 def _positive_finite(name: str, value: float) -> float:
@@ -199,9 +197,7 @@ class Tolerances:
 
 def check_gait(gait: str) -> str:
     """Return ``gait`` if it is one of R, W, GR, else raise ValueError."""
-    if not isinstance(gait, str) or gait.upper() not in GAITS:
-        raise ValueError(f"unknown gait {gait!r}: expected one of R, W, GR")
-    return gait.upper()
+    return Gait.parse(gait).name
 
 
 def check_alpha_deg(alpha: float, name: str = "alpha") -> float:

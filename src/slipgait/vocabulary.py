@@ -143,10 +143,9 @@ class Gait(IntEnum):
         """The gait of its name; a one-line error names a wrong one."""
         if isinstance(name, Gait):
             return name
-        try:
-            return cls[str(name)]
-        except KeyError:
-            raise ValueError(f"unknown gait {name!r}: expected one of {', '.join(GAITS)}") from None
+        if isinstance(name, str) and name.upper() in cls.__members__:
+            return cls[name.upper()]
+        raise ValueError(f"unknown gait {name!r}: expected one of {', '.join(GAITS)}")
 
     @classmethod
     def from_code(cls, code: int) -> Gait | None:

@@ -80,3 +80,37 @@ def test_tolerances_and_gait_alpha_checks():
     for bad in (0, -5, 90.0001, float("nan")):
         with pytest.raises(ValueError, match="alpha"):
             check_alpha_deg(bad)
+
+
+def test_documented_ranges_refuse_huge_tolerances_and_energies():
+    from slipgait.params import MAX_ENERGY_FACTOR, TOLERANCE_RANGES
+
+    for name, value in (("atol", 1e300), ("atol", 1e100), ("rtol", 0.5), ("t_max", 1e9)):
+        with pytest.raises(ValueError, match=f"{name} must lie in"):
+            Tolerances(**{name: value})
+    with pytest.raises(ValueError, match="max_steps must lie in"):
+        Tolerances(max_steps=10**19)
+    assert Tolerances(rtol=1e-6, atol=1e-8).rtol == 1e-6  # the paper's ode45 settings
+    assert TOLERANCE_RANGES["max_steps"][0] <= Tolerances().max_steps
+    with pytest.raises(ValueError, match="energy 1e\\+200 J is too high"):
+        Params(energy=1e200)
+    p = Params()
+    assert p.max_energy == pytest.approx(MAX_ENERGY_FACTOR * p.m * p.g * p.r0)
+    with pytest.raises(ValueError, match="k must lie in"):
+        Params(k=float("inf"))
+
+
+def test_config_schema_states_the_same_ranges():
+    from pathlib import Path
+
+    import yaml
+
+    from slipgait.params import PARAM_RANGES, TOLERANCE_RANGES
+
+    schema = yaml.safe_load(
+        (Path(__file__).parents[1] / "workflow" / "schemas" / "config.schema.yaml").read_text()
+    )
+    for section, ranges in (("params", PARAM_RANGES), ("tolerances", TOLERANCE_RANGES)):
+        props = schema["properties"][section]["properties"]
+        for name, (lo, hi) in ranges.items():
+            assert (props[name]["minimum"], props[name]["maximum"]) == (lo, hi), name

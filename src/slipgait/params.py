@@ -17,16 +17,51 @@ from numpy.typing import ArrayLike, NDArray
 from .core import layout
 from .vocabulary import GAITS, Gait
 
-__all__ = ["Params", "Tolerances", "GAITS", "check_gait", "check_alpha_deg"]
+__all__ = [
+    "GAITS",
+    "PARAM_RANGES",
+    "TOLERANCE_RANGES",
+    "Params",
+    "Tolerances",
+    "check_alpha_deg",
+    "check_gait",
+]
 
 
-def _positive_finite(name: str, value: float) -> float:
+#: Documented range of every physical parameter [its unit]: (lowest, highest), both allowed.
+#: Outside these the model is not a legged body on Earth-like scales and the kernels'
+#: floating-point arithmetic is no longer meaningful (1e200 J overflows the disk radius).
+PARAM_RANGES: dict[str, tuple[float, float]] = {
+    "m": (1e-3, 1e6),  # [kg]
+    "k": (1e-3, 1e9),  # [N/m]
+    "r0": (1e-3, 1e3),  # [m]
+    "g": (1e-3, 1e3),  # [m/s^2]
+}
+
+#: Highest energy, as a multiple of m g r0 (the potential energy of the standing body) [-].
+MAX_ENERGY_FACTOR = 1e3
+
+#: Documented range of every integrator setting: (lowest, highest), both allowed.
+#: rtol/atol below ~1e-14 ask for more than float64 arithmetic gives; above 1e-2 (atol in m,
+#: m/s on states of order 1) a step controller accepts anything, and an unbounded atol made the
+#: step-size loop run forever. t_max [s] bounds one chart (a stance lasts well below 1 s);
+#: max_steps bounds the integrator steps of one chart, accepted and rejected.
+TOLERANCE_RANGES: dict[str, tuple[float, float]] = {
+    "rtol": (1e-14, 1e-2),
+    "atol": (1e-16, 1e-2),
+    "t_max": (1e-3, 1e3),
+    "max_steps": (10, 10_000_000),
+}
+
+
+def _number_in(name: str, value: float, lo: float, hi: float) -> float:
+    """``value`` as a float if it is a number in [lo, hi], else a one-line ValueError."""
     try:
         v = float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v <= 0.0:
-        raise ValueError(f"{name} must be positive and finite, got {value!r}")
+    if not math.isfinite(v) or v < lo or v > hi:
+        raise ValueError(f"{name} must lie in [{lo:g}, {hi:g}], got {value!r}")
     return v
 
 
@@ -46,7 +81,10 @@ class Params:
         Gravitational acceleration [m/s^2].
     energy : float
         Total mechanical energy [J]; it must exceed :attr:`min_energy`, the
-        energy below which the section disk is empty (L^2 <= 0).
+        energy below which the section disk is empty (L^2 <= 0), and not exceed
+        :attr:`max_energy`.
+
+    Every parameter must lie in its documented range, :data:`PARAM_RANGES`.
 
     Examples
     --------
@@ -62,8 +100,8 @@ class Params:
     energy: float = 820.0
 
     def __post_init__(self) -> None:
-        for name in ("m", "k", "r0", "g"):
-            object.__setattr__(self, name, _positive_finite(name, getattr(self, name)))
+        for name, (lo, hi) in PARAM_RANGES.items():
+            object.__setattr__(self, name, _number_in(name, getattr(self, name), lo, hi))
         try:
             e = float(self.energy)
         except (TypeError, ValueError):
@@ -76,6 +114,16 @@ class Params:
                 f"energy {e:g} J is too low: the section disk exists only above "
                 f"{self.min_energy:.6g} J for these parameters"
             )
+        if e > self.max_energy:
+            raise ValueError(
+                f"energy {e:g} J is too high: at most {self.max_energy:.6g} J "
+                f"({MAX_ENERGY_FACTOR:g} m g r0) for these parameters"
+            )
+
+    @property
+    def max_energy(self) -> float:
+        """Highest energy the package accepts [J]: ``MAX_ENERGY_FACTOR`` m g r0."""
+        return MAX_ENERGY_FACTOR * self.m * self.g * self.r0
 
     @property
     def min_energy(self) -> float:
@@ -163,7 +211,10 @@ class Tolerances:
         Time limit of any one chart [s]; beyond it the step fails with
         ``time_limit``.
     max_steps : int
-        Integrator steps allowed in one chart.
+        Integrator steps allowed in one chart, accepted and rejected ones.
+
+    Every setting must lie in its documented range, :data:`TOLERANCE_RANGES`; the config
+    schema of the workflow states the same ranges.
     """
 
     rtol: float = 1e-10
@@ -173,10 +224,10 @@ class Tolerances:
 
     def __post_init__(self) -> None:
         for name in ("rtol", "atol", "t_max"):
-            object.__setattr__(self, name, _positive_finite(name, getattr(self, name)))
-        if self.rtol >= 1.0:
-            raise ValueError(f"rtol must be below 1, got {self.rtol!r}")
-        steps = _positive_finite("max_steps", self.max_steps)
+            lo, hi = TOLERANCE_RANGES[name]
+            object.__setattr__(self, name, _number_in(name, getattr(self, name), lo, hi))
+        lo, hi = TOLERANCE_RANGES["max_steps"]
+        steps = _number_in("max_steps", self.max_steps, lo, hi)
         if steps != int(steps):
             raise ValueError(f"max_steps must be an integer, got {self.max_steps!r}")
         object.__setattr__(self, "max_steps", int(steps))

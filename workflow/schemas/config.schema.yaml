@@ -21,7 +21,7 @@ properties:
     type: number
     exclusiveMinimum: 0
   params:
-    description: Physical parameters of the SLIP (paper Table I).
+    description: Physical parameters of the SLIP (paper Table I; ranges of slipgait.params.PARAM_RANGES).
     type: object
     additionalProperties: false
     required: [m, k, r0, g]
@@ -29,19 +29,23 @@ properties:
       m:
         description: Body mass [kg].
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-3
+        maximum: 1.0e+6
       k:
         description: Leg stiffness [N m-1].
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-3
+        maximum: 1.0e+9
       r0:
         description: Rest length of the legs [m].
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-3
+        maximum: 1.0e+3
       g:
         description: Gravitational acceleration [m s-2].
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-3
+        maximum: 1.0e+3
   tolerances:
     description: Integrator settings (slipgait.Tolerances).
     type: object
@@ -49,22 +53,27 @@ properties:
     required: [rtol, atol, t_max]
     properties:
       rtol:
-        description: Relative local error tolerance [1].
+        description: Relative local error tolerance [1] (slipgait.params.TOLERANCE_RANGES).
         type: number
-        exclusiveMinimum: 0
-        exclusiveMaximum: 1
+        minimum: 1.0e-14
+        maximum: 1.0e-2
       atol:
-        description: Absolute local error tolerance.
+        description: Absolute local error tolerance [m, m s-1] (slipgait.params.TOLERANCE_RANGES).
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-16
+        maximum: 1.0e-2
       t_max:
-        description: Time limit of one chart [s].
+        description: Time limit of one chart [s] (slipgait.params.TOLERANCE_RANGES).
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-3
+        maximum: 1.0e+3
       max_steps:
-        description: Integrator steps allowed in one chart (default of slipgait.Tolerances if absent).
+        description: >
+          Integrator steps, accepted and rejected, allowed in one chart (default of
+          slipgait.Tolerances if absent; slipgait.params.TOLERANCE_RANGES).
         type: integer
-        minimum: 1
+        minimum: 10
+        maximum: 10000000
   mesh:
     type: object
     additionalProperties: false

@@ -369,7 +369,7 @@ def test_every_outcome_code_is_reached():
     short = slipgait.sweep(r[:20], vy[:20], alphas[:3], tol=slipgait.Tolerances(t_max=0.02))
     reached |= set(np.unique(short["D_outcome"]).tolist())
     # integrator_failure: too few integrator steps allowed per chart
-    few = slipgait.sweep(r[:20], vy[:20], alphas[:3], tol=slipgait.Tolerances(max_steps=2))
+    few = slipgait.sweep(r[:20], vy[:20], alphas[:3], tol=slipgait.Tolerances(max_steps=10))
     reached |= set(np.unique(few["R_outcome"]).tolist())
     # invalid_state: off the disk and non-finite (step() rejects those with ValueError)
     bad = slipgait.step_arrays("R", np.array([1.2, math.nan]), np.array([0.0, 0.0]), 70.0)

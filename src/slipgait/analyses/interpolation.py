@@ -9,7 +9,7 @@ interpolation in barycentric coordinates). This module provides
 * :func:`interpolate_vertex_field`, linear interpolation of vertex values at arbitrary points;
 * :func:`iterate_constant_alpha`, the paper's multi-step iteration: the number of consecutive
   successful steps under a constant angle, computed from one-step images tabulated at the mesh
-  vertices.
+  vertices; :func:`iterate_table` does it for a :class:`slipgait.analyses.table.OneStepTable`.
 
 Conventions (documented modelling decisions)
 --------------------------------------------
@@ -38,11 +38,15 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from slipgait.analyses.table import OneStepTable
+from slipgait.params import Params
+
 __all__ = [
     "TriangleLocator",
     "build_locator",
     "interpolate_vertex_field",
     "iterate_constant_alpha",
+    "iterate_table",
     "locate",
 ]
 
@@ -450,3 +454,34 @@ def iterate_constant_alpha(
     # a success with a non-finite image cannot be iterated: count it as failed
     ok = ok & np.isfinite(ix) & np.isfinite(iy)
     return _iterate_kernel(*locator._arrays(), ix, iy, ok, max_steps, float(max_extrapolation))
+
+
+def iterate_table(
+    locator: TriangleLocator,
+    table: OneStepTable,
+    params: Params,
+    max_steps: int,
+    max_extrapolation: float = 0.5,
+) -> np.ndarray:
+    """:func:`iterate_constant_alpha` on a one-step table of the mesh vertices.
+
+    Parameters
+    ----------
+    locator : TriangleLocator
+        The mesh index in hat coordinates; its vertices are the table's points.
+    table : OneStepTable
+        One-step results of one gait at the mesh vertices, (n_alpha, n_vertex).
+    params : slipgait.Params
+        Model parameters (the hat coordinates of the images).
+    max_steps : int
+        Cap on the count [-].
+    max_extrapolation : float, optional
+        See :func:`locate` [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        int16 counts, shape (n_alpha, n_vertex).
+    """
+    rh, vyh = table.hat_images(params)
+    return iterate_constant_alpha(locator, rh, vyh, table.success, max_steps, max_extrapolation)

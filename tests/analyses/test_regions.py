@@ -9,36 +9,11 @@ import xarray as xr
 import slipgait
 from slipgait.analyses import regions
 from slipgait.analyses.interpolation import build_locator
+from slipgait.analyses.regions import finite_stability, stable_step
+from slipgait.analyses.table import OneStepTable
+from slipgait.data.attrs import apply_cf_attrs
 from slipgait.mesh import disk_mesh
-
-# ---------------------------------------------------------------------------------------------
-# viability windows
-
-
-def test_viability_window_of_known_pattern():
-    alphas = 55.0 + 0.5 * np.arange(8)
-    pattern = np.array(
-        [
-            [0, 1, 1, 0, 1, 1, 1, 0],  # runs of 2 and 3 points -> 3 points, (3 - 1) * 0.5
-            [0, 0, 0, 0, 0, 0, 0, 0],  # nothing viable
-            [0, 0, 0, 1, 0, 0, 0, 0],  # a single angle: width 0
-            [1, 1, 0, 0, 0, 0, 1, 1],  # tie: the smaller angles win
-            [1, 1, 1, 1, 1, 1, 1, 1],  # the whole grid
-        ],
-        dtype=bool,
-    ).T
-    width, amin, amax = regions.viability_windows(alphas, pattern)
-    np.testing.assert_allclose(width, [1.0, np.nan, 0.0, 0.5, 3.5])
-    np.testing.assert_allclose(amin, [57.0, np.nan, 56.5, 55.0, 55.0])
-    np.testing.assert_allclose(amax, [58.0, np.nan, 56.5, 55.5, 58.5])
-
-
-def test_viability_rejects_bad_grid():
-    with pytest.raises(ValueError, match="increasing"):
-        regions.viability_windows(np.array([55.0, 54.0]), np.ones((2, 3), bool))
-    with pytest.raises(ValueError, match="shape"):
-        regions.viability_windows(np.array([55.0, 56.0]), np.ones((3, 3), bool))
-
+from slipgait.vocabulary import GAITS
 
 # ---------------------------------------------------------------------------------------------
 # one step to the stable set
@@ -86,7 +61,7 @@ def _fake_step_arrays(root: float, fail_above: float | None = None):
 
 
 def test_refine_stable_alpha_converges(monkeypatch):
-    monkeypatch.setattr(slipgait, "step_arrays", _fake_step_arrays(70.123456789))
+    monkeypatch.setattr(stable_step, "step_arrays", _fake_step_arrays(70.123456789))
     n = 4
     a_lo, a_hi = np.full(n, 70.0), np.full(n, 70.5)
     f = lambda a: 0.01 * (a - 70.123456789)  # noqa: E731
@@ -100,7 +75,7 @@ def test_refine_stable_alpha_converges(monkeypatch):
 def test_refine_stops_on_failure_inside_bracket(monkeypatch):
     # the step fails above 70.05 and the root 70.3 is in the failing part: the better end
     # (70.0, |vy'| = 3e-3) is outside the band, so no angle is reported
-    monkeypatch.setattr(slipgait, "step_arrays", _fake_step_arrays(70.3, fail_above=70.05))
+    monkeypatch.setattr(stable_step, "step_arrays", _fake_step_arrays(70.3, fail_above=70.05))
     alpha, vy_after = regions.refine_stable_alpha(
         "R",
         np.ones(1),
@@ -129,7 +104,7 @@ def test_direct_steps_take_the_best_angle_and_skip_capped_points(monkeypatch):
         calls.append((a, idx.tolist()))
         return np.minimum(table[a, idx], max_steps)[None, :].astype(np.int16)
 
-    monkeypatch.setattr(slipgait, "constant_alpha_steps", fake)
+    monkeypatch.setattr(finite_stability, "constant_alpha_steps", fake)
     first = table > 0
     r = np.arange(3, dtype=float)
     best = regions.max_consecutive_steps_direct(
@@ -201,15 +176,17 @@ def test_compute_regions_small_real_sweep(small_run):
     assert list(ds["gait"].values) == ["R", "W", "GR"]
     assert list(ds["pair"].values) == ["R->GR", "GR->W", "W->GR", "W->R"]
     assert ds["steps"].dtype == np.int16 and ds["steps"].dims == ("gait", "point")
-    assert ds["viability"].attrs["units"] == "degree"
+    # a bare dataset; the data layer adds the CF attributes when writing
+    assert "units" not in ds["viability"].attrs
+    assert apply_cf_attrs(ds)["viability"].attrs["units"] == "degree"
     for name in ("steps", "steps_interp"):
         v = ds[name].values
         assert v.min() >= 0 and v.max() <= cap
     # something walks and something runs on this mesh
     assert (ds["steps"].sel(gait="R") >= 1).any() and (ds["steps"].sel(gait="W") >= 1).any()
     # one step is possible exactly where some angle succeeds
-    for g in regions.GAITS:
-        success, _, _ = regions.gait_tables(maps, g)
+    for g in GAITS:
+        success = OneStepTable.from_maps(maps, g).success
         np.testing.assert_array_equal(ds["steps"].sel(gait=g).values >= 1, success.any(axis=0))
         np.testing.assert_array_equal(
             np.isfinite(ds["viability"].sel(gait=g).values), success.any(axis=0)
@@ -239,7 +216,7 @@ def test_alpha_to_stable_is_confirmed_by_a_direct_step(small_run):
     params, tol, mesh, maps = small_run
     ds = regions.compute_regions(maps, mesh, params, tol, max_steps=2, threads=2)
     checked = 0
-    for g in regions.GAITS:
+    for g in GAITS:
         a = ds["alpha_to_stable"].sel(gait=g).values
         for p in np.flatnonzero(np.isfinite(a))[:3]:
             res = slipgait.step(g, mesh["r"].values[p], mesh["vy"].values[p], a[p], params, tol)

@@ -90,10 +90,8 @@ def test_coordinates_and_attrs():
     np.testing.assert_allclose(mesh["r"].values, r, rtol=0, atol=1e-15)
     np.testing.assert_allclose(mesh["vy"].values, vy, rtol=0, atol=1e-15)
     assert bool(np.all(P.on_disk(mesh["r"].values, mesh["vy"].values)))
-    assert mesh["r"].attrs["units"] == "m"
-    assert mesh["vy"].attrs["units"] == "m s-1"
-    assert mesh["r_hat"].attrs["units"] == "m"
-    assert "long_name" in mesh["triangles"].attrs
+    # CF attributes are added when the file is written (tests/data/test_datasets.py)
+    assert mesh["triangles"].dtype == np.int32 and mesh["triangles"].dims == ("triangle", "corner")
     assert mesh.attrs["L"] == pytest.approx(P.L)
     assert mesh.attrs["energy"] == 820.0
 

@@ -17,16 +17,12 @@ from ``vy_hat = 0, r_hat = L``; the interior spiral follows, from the centre out
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
 from scipy.spatial import Delaunay
 
-from slipgait.data.attrs import apply_cf_attrs
-
-if TYPE_CHECKING:
-    from slipgait import Params
+from slipgait.params import Params
 
 __all__ = [
     "BOUNDARY_RATIO",
@@ -164,8 +160,9 @@ def disk_mesh(params: Params, n_vertices: int) -> xr.Dataset:
         physical coordinates of S). Variable ``triangles`` (int32, (triangle,
         corner)): vertex indices, counter-clockwise in (r_hat, vy_hat).
         Attributes ``L`` [m], ``n_boundary`` (the first ``n_boundary`` vertices
-        lie on the circle) and the energy [J]. CF attributes come from
-        :mod:`slipgait.data.attrs`; provenance is added when the file is written.
+        lie on the circle) and the energy [J]. No variable attributes: the
+        data layer adds the CF attributes and the provenance when the file is
+        written (:func:`slipgait.data.io.write_netcdf`).
 
     Raises
     ------
@@ -191,7 +188,7 @@ def disk_mesh(params: Params, n_vertices: int) -> xr.Dataset:
             "energy": float(params.energy),
         },
     )
-    return apply_cf_attrs(ds)
+    return ds
 
 
 def _check_count(n_vertices: int) -> int:

@@ -11,8 +11,31 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from slipgait.data.datasets import alpha_grid, chunk_bounds
+from slipgait.data.paths import (
+    CHUNK_PATTERN,
+    CHUNK_TEMPLATE,
+    CHUNKS_DIR,
+    CLAIMS,
+    ENERGY_PATTERN,
+    ENERGY_STUDY,
+    ENERGY_STUDY_FIGURES,
+    ENERGY_SUMMARY,
+    FIXED_POINTS,
+    FIXED_POINTS_FIGURE,
+    MAPS,
+    MESH,
+    REGION_FIGURES,
+    REGIONS,
+    TRANSITION_EXAMPLE,
+    TRANSITION_FIGURES,
+    chunk_label,
+    energy_pattern,
+    energy_tag,
+    figure_name,
+    format_energy,
+    log_name,
+)
 from slipgait.params import Params, Tolerances
-from slipgait.data.paths import ENERGY_PATTERN, REGION_FIGURES, format_energy
 
 
 def _config_error(key, message):
@@ -76,19 +99,44 @@ ENERGIES, TOLERANCES = _validate_config(config)
 os.environ.setdefault("SLIPGAIT_SOURCE", str(Path(workflow.basedir).resolve().parent))
 RESULTS = config["results_dir"].rstrip("/")
 N_CHUNKS = config["sweep"]["chunks"]
-CHUNKS = [f"{i:03d}" for i in range(N_CHUNKS)]
+CHUNKS = [chunk_label(i) for i in range(N_CHUNKS)]
 BOOK_ENERGY = format_energy(config["book_energy"])
+# the folder of the energy the book shows, relative to the results folder (E820)
+BOOK_ENERGY_TAG = energy_tag(config["book_energy"])
 
 
 wildcard_constraints:
     energy=ENERGY_PATTERN,
-    chunk=r"[0-9]{3}",
+    chunk=CHUNK_PATTERN,
+
+
+# Paths: every file name comes from slipgait.data.paths, so that the rules, the scripts and
+# the book agree on the layout of the results folder.
+
+
+def energy_path(name, energy="{energy}"):
+    """Pattern of the result ``name`` of one energy (slipgait.data.paths.energy_pattern).
+
+    ``energy`` is the wildcard unless given: a formatted energy, or the escaped wildcard
+    inside ``expand``.
+    """
+    return energy_pattern(RESULTS, name, energy)
+
+
+def energy_log(job, energy="{energy}"):
+    """Log file of a job of one energy (slipgait.data.paths.log_name in the energy folder)."""
+    return energy_path(log_name(job), energy)
+
+
+def results_path(name):
+    """Path of a result in the results folder itself (results combining every energy)."""
+    return f"{RESULTS}/{name}"
 
 
 def final_targets(per_energy, global_targets):
     """Every final output: each per-energy name for every energy, then the global ones."""
-    targets = [f"{RESULTS}/E{energy}/{name}" for energy in ENERGIES for name in per_energy]
-    return targets + [f"{RESULTS}/{name}" for name in global_targets]
+    targets = [energy_path(name, energy) for energy in ENERGIES for name in per_energy]
+    return targets + [results_path(name) for name in global_targets]
 
 
 def model_params(wildcards):

@@ -3,9 +3,9 @@
 
 rule mesh:
     output:
-        f"{RESULTS}/E{{energy}}/mesh.nc",
+        energy_path(MESH),
     log:
-        f"{RESULTS}/E{{energy}}/logs/mesh.log",
+        energy_log("mesh"),
     params:
         model=model_params,
         tolerances=tolerance_params,

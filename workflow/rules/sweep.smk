@@ -5,11 +5,11 @@
 
 rule sweep_chunk:
     input:
-        mesh=f"{RESULTS}/E{{energy}}/mesh.nc",
+        mesh=energy_path(MESH),
     output:
-        f"{RESULTS}/E{{energy}}/chunks/maps_{{chunk}}.nc",
+        energy_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}"),
     log:
-        f"{RESULTS}/E{{energy}}/logs/sweep_{{chunk}}.log",
+        energy_log("sweep_{chunk}"),
     params:
         model=model_params,
         tolerances=tolerance_params,
@@ -26,11 +26,13 @@ rule sweep_chunk:
 
 rule merge_maps:
     input:
-        chunks=expand(f"{RESULTS}/E{{{{energy}}}}/chunks/maps_{{chunk}}.nc", chunk=CHUNKS),
+        chunks=expand(
+            energy_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}", energy="{{energy}}"), chunk=CHUNKS
+        ),
     output:
-        f"{RESULTS}/E{{energy}}/maps.nc",
+        energy_path(MAPS),
     log:
-        f"{RESULTS}/E{{energy}}/logs/merge_maps.log",
+        energy_log("merge_maps"),
     params:
         grid=alpha_params,
     threads: 1

@@ -5,8 +5,8 @@ import logging
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.data.datasets import with_provenance
 from slipgait.data.io import write_netcdf
+from slipgait.data.provenance import with_provenance
 from slipgait.mesh import disk_mesh
 
 LOG = logging.getLogger("slipgait.workflow")
@@ -23,6 +23,7 @@ def main(smk) -> None:
         mesh.sizes["triangle"],
         params.L,
     )
+    # the CF attributes of the variables are set by write_netcdf
     write_netcdf(with_provenance(mesh, params, tol), smk.output[0])
 
 

@@ -7,6 +7,7 @@ from _wflog import run
 from slipgait import Params, Tolerances
 from slipgait.data.datasets import chunk_alphas, sweep_maps
 from slipgait.data.io import open_dataset, write_netcdf
+from slipgait.vocabulary import Family, is_success
 
 LOG = logging.getLogger("slipgait.workflow")
 
@@ -29,9 +30,10 @@ def main(smk) -> None:
         mesh.sizes["point"],
     )
     maps = sweep_maps(mesh, alphas, params, tol, threads=smk.threads)
-    for family in ("R", "D"):
-        ok = int((maps[f"{family}_outcome"] == 0).sum())
-        LOG.info("%s: %d of %d steps succeeded", family, ok, maps[f"{family}_outcome"].size)
+    for family in Family:
+        outcome = maps[f"{family.prefix}_outcome"].values
+        ok = int(is_success(outcome).sum())
+        LOG.info("%s: %d of %d steps succeeded", family.prefix, ok, outcome.size)
     write_netcdf(maps, smk.output[0])
 
 

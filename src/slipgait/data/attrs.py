@@ -5,6 +5,12 @@ This module is the one place that says what a variable means: its ``units``
 integer codes, ``flag_values`` / ``flag_meanings``. Datasets get their attributes
 from :func:`apply_cf_attrs`, which refuses a variable that has no entry here, so
 a new variable cannot reach a file without being described.
+:func:`slipgait.data.io.write_netcdf` applies them to every dataset it writes.
+
+Nothing here re-declares a term: the long names that quote a shared constant are
+built from it (the stable set ``|vy| < STABLE_VY_TOL`` and ``V(VIABILITY_THRESHOLD)``
+from :mod:`slipgait.analyses.terms`), and the gait and pair dimensions, the gait
+labels and the outcome flags come from :mod:`slipgait.vocabulary`.
 
 Datasets (see :data:`DATASET_VARIABLES`):
 
@@ -31,7 +37,9 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from slipgait.core.outcomes import GAIT_NAMES, OUTCOME_DESCRIPTIONS, OUTCOME_NAMES
+from slipgait.analyses.terms import STABLE_VY_TOL, VIABILITY_THRESHOLD
+from slipgait.core.outcomes import GAIT_NAMES, GAIT_NONE
+from slipgait.vocabulary import GAITS, TRANSITION_PAIRS, Family, Gait, Outcome
 
 __all__ = [
     "DATASET_VARIABLES",
@@ -43,23 +51,32 @@ __all__ = [
 ]
 
 #: Values of the ``gait`` dimension of the regions and fixed-points datasets.
-GAIT_DIM = ("R", "W", "GR")
+GAIT_DIM: tuple[str, ...] = GAITS
 
 #: Values of the ``pair`` dimension of the regions dataset (start gait -> target gait).
-PAIR_DIM = ("R->GR", "GR->W", "W->GR", "W->R")
+PAIR_DIM: tuple[str, ...] = tuple(pair.label for pair in TRANSITION_PAIRS)
+
+
+def _sci(value: float) -> str:
+    """A number in short scientific notation, as the long names write it (1e-3)."""
+    mantissa, exponent = f"{value:e}".split("e")
+    mantissa = mantissa.rstrip("0").rstrip(".")
+    return f"{mantissa}e{int(exponent)}"
+
+
+# Phrases of the long names that quote a shared term's constant (slipgait.analyses.terms),
+# built from it so that the file always says what the analysis used.
+_STABLE_SET = f"|vy| < {_sci(STABLE_VY_TOL)} m s-1"
+_VIABLE_WINDOW = f"{VIABILITY_THRESHOLD:g} degree"
+_VIABLE_SET = f"V({_VIABLE_WINDOW})"
 
 
 def _outcome(family: str) -> dict[str, Any]:
     return {
         "long_name": f"outcome code of the {family} step",
-        "flag_values": list(range(len(OUTCOME_NAMES))),
-        "flag_meanings": " ".join(OUTCOME_NAMES),
-        "comment": "; ".join(
-            f"{code} {name}: {text}"
-            for code, (name, text) in enumerate(
-                zip(OUTCOME_NAMES, OUTCOME_DESCRIPTIONS, strict=True)
-            )
-        ),
+        "flag_values": [int(o) for o in Outcome],
+        "flag_meanings": " ".join(o.label for o in Outcome),
+        "comment": "; ".join(f"{int(o)} {o.label}: {o.description}" for o in Outcome),
     }
 
 
@@ -102,7 +119,7 @@ _COORDS: dict[str, dict[str, Any]] = {
     "vy": {"units": "m s-1", "long_name": "vertical velocity vy on the section S"},
     "r_hat": {"units": "m", "long_name": "hat coordinate r_hat = r - (r0 - m g / k)"},
     "vy_hat": {"units": "m", "long_name": "hat coordinate vy_hat = vy / omega"},
-    "gait": {"long_name": "gait (R running, W walking, GR grounded running)"},
+    "gait": {"long_name": "gait (" + ", ".join(f"{g.name} {g.title}" for g in Gait) + ")"},
     "pair": {"long_name": "gait transition, start gait -> target gait"},
     "eig": {"units": "1", "long_name": "index of the eigenvalue of the linearised map"},
 }
@@ -115,13 +132,14 @@ _MESH: dict[str, dict[str, Any]] = {
 }
 
 _MAPS: dict[str, dict[str, Any]] = {
-    **_map_family("R", "running (R_alpha)"),
-    **_map_family("D", "double-support (D_alpha, W or GR)"),
+    **_map_family(Family.R.prefix, "running (R_alpha)"),
+    **_map_family(Family.D.prefix, f"double-support (D_alpha, {Gait.W.name} or {Gait.GR.name})"),
     "D_gait": {
-        "long_name": "gait label of the double-support step (W: rdot < 0 at touchdown, "
-        "GR: rdot > 0)",
-        "flag_values": list(range(len(GAIT_NAMES))),
-        "flag_meanings": " ".join(GAIT_NAMES),
+        "long_name": "gait label of the double-support step "
+        f"({Gait.W.name}: rdot < 0 at touchdown, {Gait.GR.name}: rdot > 0)",
+        # the kernels' labels: 0 for "no gait", then the gaits' codes
+        "flag_values": [GAIT_NONE, *(g.code for g in Gait)],
+        "flag_meanings": " ".join([GAIT_NAMES[GAIT_NONE], *(g.name for g in Gait)]),
     },
 }
 
@@ -152,7 +170,7 @@ _REGIONS: dict[str, dict[str, Any]] = {
     "alpha_to_stable": {
         "units": "degree",
         "long_name": "angle of attack that maps the point in one step into the stable set "
-        "|vy| < 1e-3 m s-1",
+        + _STABLE_SET,
     },
     "vy_after_stable_step": {
         "units": "m s-1",
@@ -161,7 +179,7 @@ _REGIONS: dict[str, dict[str, Any]] = {
     "transition_alpha": {
         "units": "degree",
         "long_name": "angle of attack of a step of the target gait from E_n of the start gait "
-        "into V(2 degree) of the target gait",
+        f"into {_VIABLE_SET} of the target gait",
     },
 }
 
@@ -225,11 +243,11 @@ _ENERGY_STUDY: dict[str, dict[str, Any]] = {
     "frac_viable_2deg": {
         "units": "1",
         "long_name": "area fraction of the energy disk with a viable window of at least "
-        "2 degree (V(2 degree))",
+        f"{_VIABLE_WINDOW} ({_VIABLE_SET})",
     },
     "frac_one_step_to_stable": {
         "units": "1",
-        "long_name": "area fraction of the energy disk mapped in one step into |vy| < 1e-3 m s-1",
+        "long_name": f"area fraction of the energy disk mapped in one step into {_STABLE_SET}",
     },
     "mean_steps": {
         "units": "1",
@@ -239,12 +257,12 @@ _ENERGY_STUDY: dict[str, dict[str, Any]] = {
     "frac_transition": {
         "units": "1",
         "long_name": "area fraction of the energy disk with a transition step from E_n of the "
-        "start gait into V(2 degree) of the target gait",
+        f"start gait into {_VIABLE_SET} of the target gait",
     },
     "n_transition_points": {
         "units": "1",
         "long_name": "number of mesh vertices with a transition step from E_n of the start "
-        "gait into V(2 degree) of the target gait",
+        f"gait into {_VIABLE_SET} of the target gait",
     },
     "plateau": {
         "long_name": "some mesh vertex makes at least max_steps steps under this constant "

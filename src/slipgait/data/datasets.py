@@ -7,7 +7,7 @@ double-support step D_alpha (whose label says W or GR), as returned by
 ``*_step_time``, ``*_step_length``, ``*_energy_error``, and ``D_gait``. The point
 coordinates ``r``, ``vy``, ``r_hat``, ``vy_hat`` come from the mesh. CF
 attributes come from :mod:`slipgait.data.attrs` and the global attributes from
-:func:`slipgait.data.io.provenance_attrs`.
+:func:`slipgait.data.provenance.with_provenance`.
 
 The workflow sweeps the angle grid in contiguous chunks (:func:`chunk_bounds`),
 one dataset per chunk, and joins them with :func:`merge_maps`, which checks that
@@ -24,9 +24,16 @@ import numpy as np
 import xarray as xr
 
 from slipgait.data.attrs import DATASET_VARIABLES, apply_cf_attrs
-from slipgait.data.io import provenance_attrs
-from slipgait.maps import numba_threads
+from slipgait.data.provenance import (
+    params_from_attrs,
+    settings_differences,
+    source_commits,
+    tolerances_from_attrs,
+    with_provenance,
+)
+from slipgait.maps import numba_threads, sweep
 from slipgait.params import Params, Tolerances
+from slipgait.vocabulary import Family
 
 __all__ = [
     "FLOAT32_SUFFIXES",
@@ -36,19 +43,18 @@ __all__ = [
     "chunk_bounds",
     "maps_dataset",
     "merge_maps",
-    "params_from_attrs",
     "sweep_maps",
-    "tolerances_from_attrs",
-    "with_provenance",
 ]
+
 
 #: Coordinates on the ``point`` dimension, copied from the mesh.
 POINT_COORDS = ("r", "vy", "r_hat", "vy_hat")
 
+# every map family, in the order of the datasets' variables
+_ALL_FAMILIES = tuple(family.prefix for family in Family)
+
 #: Map variables stored in single precision (the images r, vy, vx stay double).
 FLOAT32_SUFFIXES = ("_step_time", "_step_length", "_energy_error")
-
-_PROVENANCE_KEYS = ("param_", "tolerance_")
 
 
 def alpha_grid(alpha_min: float, alpha_max: float, count: int) -> np.ndarray:
@@ -155,85 +161,6 @@ def chunk_alphas(
     return alpha_grid(alpha_min, alpha_max, count)[start:stop]
 
 
-def with_provenance(ds: xr.Dataset, params: Params, tol: Tolerances, **extra: Any) -> xr.Dataset:
-    """Copy of a dataset with the provenance global attributes set.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        Any dataset.
-    params : slipgait.Params
-        Parameters it was computed with.
-    tol : slipgait.Tolerances
-        Integrator tolerances it was computed with.
-    **extra
-        Further global attributes (numbers or strings), e.g. ``max_steps=25``.
-
-    Returns
-    -------
-    xarray.Dataset
-        Shallow copy; existing global attributes are kept unless overwritten by
-        :func:`slipgait.data.io.provenance_attrs` or ``extra``.
-    """
-    out = ds.copy(deep=False)
-    out.attrs = {**ds.attrs, **provenance_attrs(params, tol), **extra}
-    return out
-
-
-def params_from_attrs(ds: xr.Dataset | Mapping[str, Any]) -> Params:
-    """Model parameters recorded in a dataset's (or JSON file's) provenance.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset or mapping
-        Dataset with ``param_*`` global attributes, or such a mapping.
-
-    Returns
-    -------
-    slipgait.Params
-
-    Raises
-    ------
-    ValueError
-        If the attributes do not hold a complete parameter set.
-    """
-    attrs = ds.attrs if isinstance(ds, xr.Dataset) else ds
-    fields = {k[len("param_") :]: float(v) for k, v in attrs.items() if k.startswith("param_")}
-    try:
-        return Params(**fields)
-    except TypeError as err:
-        raise ValueError(f"dataset attributes hold no valid parameter set: {err}") from None
-
-
-def tolerances_from_attrs(ds: xr.Dataset | Mapping[str, Any]) -> Tolerances:
-    """Integrator tolerances recorded in a dataset's (or JSON file's) provenance.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset or mapping
-        Dataset with ``tolerance_*`` global attributes, or such a mapping.
-
-    Returns
-    -------
-    slipgait.Tolerances
-
-    Raises
-    ------
-    ValueError
-        If the attributes do not hold a valid set of tolerances.
-    """
-    attrs = ds.attrs if isinstance(ds, xr.Dataset) else ds
-    fields = {
-        k[len("tolerance_") :]: (v.item() if isinstance(v, np.generic) else v)
-        for k, v in attrs.items()
-        if k.startswith("tolerance_")
-    }
-    try:
-        return Tolerances(**fields)
-    except TypeError as err:
-        raise ValueError(f"dataset attributes hold no valid tolerances: {err}") from None
-
-
 def maps_dataset(
     out: Mapping[str, np.ndarray],
     mesh: xr.Dataset,
@@ -298,7 +225,7 @@ def sweep_maps(
     params: Params,
     tol: Tolerances,
     threads: int | None = None,
-    families: Sequence[str] = ("R", "D"),
+    families: Sequence[str] = _ALL_FAMILIES,
 ) -> xr.Dataset:
     """Run the one-step sweep on the mesh vertices and return it as a dataset.
 
@@ -327,8 +254,6 @@ def sweep_maps(
     ValueError
         If the mesh was built at another energy than ``params.energy``.
     """
-    from slipgait import sweep
-
     mesh_energy = mesh.attrs.get("energy", mesh.attrs.get("param_energy"))
     if mesh_energy is not None and not np.isclose(float(mesh_energy), params.energy, rtol=1e-12):
         raise ValueError(
@@ -341,10 +266,6 @@ def sweep_maps(
     with numba_threads(threads):
         out = sweep(r, vy, alphas, params=params, tol=tol, families=tuple(families))
     return maps_dataset(out, mesh, alphas, params, tol)
-
-
-def _provenance(ds: xr.Dataset) -> dict[str, Any]:
-    return {k: v for k, v in ds.attrs.items() if k.startswith(_PROVENANCE_KEYS)}
 
 
 def merge_maps(
@@ -375,7 +296,6 @@ def merge_maps(
     if len(chunks) == 0:
         raise ValueError("no chunks to merge")
     first = chunks[0]
-    ref_prov = _provenance(first)
     for i, ds in enumerate(chunks[1:], start=1):
         if set(ds.data_vars) != set(first.data_vars):
             raise ValueError(
@@ -385,9 +305,8 @@ def merge_maps(
         for name in POINT_COORDS:
             if not np.array_equal(ds[name].values, first[name].values):
                 raise ValueError(f"chunk {i} has other mesh points ({name!r} differs)")
-        prov = _provenance(ds)
-        if prov != ref_prov:
-            diff = sorted(k for k in set(prov) | set(ref_prov) if prov.get(k) != ref_prov.get(k))
+        diff = settings_differences(ds, first)
+        if diff:
             raise ValueError(f"chunk {i} was computed with other settings: {', '.join(diff)}")
     merged = xr.concat(
         list(chunks),
@@ -409,7 +328,7 @@ def merge_maps(
                 f"merged chunks have {alphas.size} angles but the grid has {expected.size}, "
                 "or the angles differ"
             )
-    commits = sorted({str(ds.attrs.get("git_commit", "unknown")) for ds in chunks})
+    commits = source_commits(chunks)
     extra: dict[str, Any] = {"n_chunks": np.int32(len(chunks))}
     if len(commits) > 1:
         extra["chunk_git_commits"] = " ".join(commits)

@@ -1,4 +1,4 @@
-"""Atomic file writes and provenance attributes.
+"""Atomic file writes of every result: netCDF, JSON and figures.
 
 Every result file is written under a temporary name in its own folder, flushed
 to disk (``fsync``) and then renamed onto its final name with :func:`os.replace`.
@@ -7,20 +7,18 @@ sees either no file or the complete file, never a truncated one. A writer killed
 half-way leaves only a hidden ``.{name}.*.tmp`` file, which the next write of the
 same target removes.
 
-:func:`provenance_attrs` is what every dataset and JSON file records about how it
-was made: the full parameter set, the integrator tolerances, the package version,
-the git commit and the creation time.
+:func:`write_netcdf` sets the CF attributes of :mod:`slipgait.data.attrs` on every
+variable it writes (so the analyses return bare datasets), and :func:`write_json`
+is the one place where NaN becomes ``null``. Provenance lives in
+:mod:`slipgait.data.provenance`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import dataclasses
-import datetime as _dt
 import json
 import math
 import os
-import subprocess
 import tempfile
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
@@ -29,16 +27,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import xarray as xr
 
+from slipgait.data.attrs import apply_cf_attrs
+
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from slipgait import Params, Tolerances
-
 __all__ = [
     "atomic_path",
-    "git_commit",
+    "nan_to_none",
     "open_dataset",
-    "provenance_attrs",
     "read_json",
     "save_figure",
     "write_json",
@@ -114,12 +111,17 @@ def _write_with(path: str | Path, write: Callable[[Path], None]) -> Path:
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Path:
-    """Write a dataset to netCDF-4 atomically.
+    """Write a dataset to netCDF-4 atomically, with its CF attributes.
+
+    Every variable and coordinate gets its attributes from
+    :func:`slipgait.data.attrs.apply_cf_attrs` (applying them again to a dataset
+    that has them changes nothing).
 
     Parameters
     ----------
     ds : xarray.Dataset
-        Dataset to write.
+        Dataset to write; every variable must be registered in
+        :data:`slipgait.data.attrs.VARIABLE_ATTRS`.
     path : str or Path
         Final file name.
     compress : bool, optional
@@ -129,7 +131,13 @@ def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Pat
     -------
     Path
         ``path``.
+
+    Raises
+    ------
+    ValueError
+        If a variable has no CF attributes in :mod:`slipgait.data.attrs`.
     """
+    ds = apply_cf_attrs(ds)
     encoding: dict[str, dict[str, Any]] = {}
     if compress:
         for name, var in ds.data_vars.items():
@@ -175,15 +183,28 @@ def _json_default(value: Any) -> Any:
     raise TypeError(f"value of type {type(value).__name__} is not JSON serialisable")
 
 
-def _nan_to_none(value: Any) -> Any:
+def nan_to_none(value: Any) -> Any:
+    """Replace NaN and infinite floats by ``None``, recursively (strict JSON has no NaN).
+
+    Parameters
+    ----------
+    value : object
+        A number, mapping, list, tuple or numpy array (nested freely).
+
+    Returns
+    -------
+    object
+        The same structure with non-finite floats as ``None``, mappings as dicts with
+        string keys, tuples and arrays as lists.
+    """
     if isinstance(value, float | np.floating) and not math.isfinite(float(value)):
         return None
     if isinstance(value, Mapping):
-        return {str(k): _nan_to_none(v) for k, v in value.items()}
+        return {str(k): nan_to_none(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_nan_to_none(v) for v in value]
+        return [nan_to_none(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _nan_to_none(value.tolist())
+        return nan_to_none(value.tolist())
     return value
 
 
@@ -205,7 +226,7 @@ def write_json(obj: Any, path: str | Path) -> Path:
     Path
         ``path``.
     """
-    text = json.dumps(_nan_to_none(obj), indent=2, default=_json_default, allow_nan=False)
+    text = json.dumps(nan_to_none(obj), indent=2, default=_json_default, allow_nan=False)
 
     def write(tmp: Path) -> None:
         tmp.write_text(text + "\n", encoding="utf-8")
@@ -255,81 +276,3 @@ def save_figure(fig: Figure, path: str | Path, dpi: float = 150.0, **kwargs: Any
         fig.savefig(tmp, format=fmt, dpi=dpi, **kwargs)
 
     return _write_with(target, write)
-
-
-def git_commit(folder: str | Path | None = None) -> str:
-    """Commit hash of the git checkout holding the package source.
-
-    Parameters
-    ----------
-    folder : str or Path, optional
-        Folder inside the checkout; default: the folder of this module.
-
-    Returns
-    -------
-    str
-        Output of ``git rev-parse HEAD``, with ``"-dirty"`` appended if tracked
-        files have uncommitted changes, or ``"unknown"`` if git or the checkout is
-        not available.
-    """
-    where = Path(folder) if folder is not None else Path(__file__).resolve().parent
-    try:
-        head = subprocess.run(
-            ["git", "rev-parse", "HEAD"],
-            cwd=where,
-            capture_output=True,
-            text=True,
-            timeout=10,
-            check=True,
-        ).stdout.strip()
-        status = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=where,
-            capture_output=True,
-            text=True,
-            timeout=10,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    if not head:
-        return "unknown"
-    return f"{head}-dirty" if status else head
-
-
-def _as_dict(obj: Any) -> dict[str, Any]:
-    if hasattr(obj, "as_dict"):
-        return dict(obj.as_dict())
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return dataclasses.asdict(obj)
-    raise TypeError(f"cannot read the fields of {type(obj).__name__}")
-
-
-def provenance_attrs(params: Params, tol: Tolerances) -> dict[str, Any]:
-    """Global attributes saying how a result was made.
-
-    Parameters
-    ----------
-    params : slipgait.Params
-        Model parameters; each field ``f`` becomes attribute ``param_f``.
-    tol : slipgait.Tolerances
-        Integrator tolerances; each field ``f`` becomes attribute ``tolerance_f``.
-
-    Returns
-    -------
-    dict
-        Flat attributes (numbers and strings only, so they fit netCDF and JSON):
-        ``param_*``, ``tolerance_*``, ``slipgait_version``, ``git_commit``,
-        ``created`` (ISO 8601, UTC) and ``Conventions``.
-    """
-    from slipgait import __version__
-
-    attrs: dict[str, Any] = {"Conventions": "CF-1.10"}
-    for key, value in _as_dict(params).items():
-        attrs[f"param_{key}"] = value
-    for key, value in _as_dict(tol).items():
-        attrs[f"tolerance_{key}"] = value
-    attrs["slipgait_version"] = str(__version__)
-    attrs["git_commit"] = git_commit()
-    attrs["created"] = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    return attrs

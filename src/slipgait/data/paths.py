@@ -1,7 +1,8 @@
 """Layout of the results folder: one ``E{energy}`` folder per energy.
 
 Every file name the workflow writes and the notebooks read is defined here, so
-that the Snakefile, the analyses and the book agree on where things are::
+that the Snakemake rules (which import this module), the scripts and the book
+agree on where things are::
 
     {results_dir}/E820/mesh.nc
     {results_dir}/E820/chunks/maps_000.nc ...
@@ -9,7 +10,11 @@ that the Snakefile, the analyses and the book agree on where things are::
     {results_dir}/E820/regions.nc
     {results_dir}/E820/figures/finite_stability.png ...
     {results_dir}/E820/claims.json
+    {results_dir}/E820/fixed_points.nc, figures/fixed_points.png
+    {results_dir}/E820/energy_summary.nc
+    {results_dir}/E820/transition_example.json, figures/transition_*.png, transition.gif
     {results_dir}/E820/logs/*.log
+    {results_dir}/energy_study.nc, figures/energy_study*.png, logs/*.log
 
 Energies are written without a trailing ``.0`` (820 J -> ``E820``, 820.5 J ->
 ``E820.5``) and the text always reads back to the same float.
@@ -18,23 +23,39 @@ Energies are written without a trailing ``.0`` (820 J -> ``E820``, 820.5 J ->
 from __future__ import annotations
 
 import math
+import os
 import re
 from pathlib import Path
 
 __all__ = [
     "CHUNKS_DIR",
+    "CHUNK_PATTERN",
+    "CHUNK_TEMPLATE",
     "CLAIMS",
     "ENERGY_PATTERN",
+    "ENERGY_PREFIX",
+    "ENERGY_STUDY",
+    "ENERGY_STUDY_FIGURES",
+    "ENERGY_SUMMARY",
     "FIGURES_DIR",
+    "FIXED_POINTS",
+    "FIXED_POINTS_FIGURE",
     "LOGS_DIR",
     "MAPS",
     "MESH",
+    "PAPER_ENERGY",
     "REGIONS",
     "REGION_FIGURES",
+    "TRANSITION_EXAMPLE",
+    "TRANSITION_FIGURES",
+    "chunk_label",
     "chunk_name",
     "energy_dir",
+    "energy_pattern",
     "energy_tag",
+    "figure_name",
     "format_energy",
+    "log_name",
     "parse_energy_tag",
     "result_path",
     "results_root",
@@ -55,9 +76,23 @@ MESH = "mesh.nc"
 MAPS = "maps.nc"
 REGIONS = "regions.nc"
 CLAIMS = "claims.json"
+FIXED_POINTS = "fixed_points.nc"
+ENERGY_SUMMARY = "energy_summary.nc"
+TRANSITION_EXAMPLE = "transition_example.json"
 CHUNKS_DIR = "chunks"
 FIGURES_DIR = "figures"
 LOGS_DIR = "logs"
+
+#: File names directly in the results folder (results combining every energy).
+ENERGY_STUDY = "energy_study.nc"
+
+#: Prefix of an energy folder's name (``E820``).
+ENERGY_PREFIX = "E"
+
+#: File name of one sweep chunk inside :data:`CHUNKS_DIR`; ``{chunk}`` is :func:`chunk_label`.
+CHUNK_TEMPLATE = "maps_{chunk}.nc"
+#: Regular expression of a chunk label (:func:`chunk_label`).
+CHUNK_PATTERN = r"[0-9]{3}"
 
 #: The figures :func:`slipgait.plots.regions.plot_regions` writes into ``figures/``.
 REGION_FIGURES = (
@@ -66,6 +101,19 @@ REGION_FIGURES = (
     "one_step_to_stable.png",
     "transitions.png",
 )
+
+#: The figure of the fixed points of one energy, in ``figures/``.
+FIXED_POINTS_FIGURE = "fixed_points.png"
+
+#: The figures of the transition example, in ``figures/`` of the book's energy.
+TRANSITION_FIGURES = (
+    "transition_sequence.png",
+    "transition_timeseries.png",
+    "transition.gif",
+)
+
+#: The figures of the energy study, in ``figures/`` of the results folder.
+ENERGY_STUDY_FIGURES = ("energy_study.png", "energy_study_angles.png")
 
 #: Regular expression of a formatted energy (the text after ``E``).
 ENERGY_PATTERN = r"[0-9]+(\.[0-9]+)?"
@@ -114,9 +162,9 @@ def energy_tag(energy: float) -> str:
     Returns
     -------
     str
-        ``"E"`` followed by :func:`format_energy`, e.g. ``"E820"``.
+        :data:`ENERGY_PREFIX` followed by :func:`format_energy`, e.g. ``"E820"``.
     """
-    return f"E{format_energy(energy)}"
+    return f"{ENERGY_PREFIX}{format_energy(energy)}"
 
 
 def parse_energy_tag(tag: str) -> float:
@@ -138,9 +186,10 @@ def parse_energy_tag(tag: str) -> float:
         If the name is not ``E`` followed by a plain decimal number.
     """
     name = Path(tag).name
-    if not name.startswith("E") or _ENERGY_RE.fullmatch(name[1:]) is None:
+    number = name[len(ENERGY_PREFIX) :]
+    if not name.startswith(ENERGY_PREFIX) or _ENERGY_RE.fullmatch(number) is None:
         raise ValueError(f"not an energy folder name: {tag!r} (expected e.g. 'E820' or 'E820.5')")
-    return float(name[1:])
+    return float(number)
 
 
 def energy_dir(results_dir: str | Path, energy: float) -> Path:
@@ -200,9 +249,61 @@ def chunk_name(index: int) -> str:
     ValueError
         If the index is negative or above 999.
     """
+    return CHUNK_TEMPLATE.format(chunk=chunk_label(index))
+
+
+def chunk_label(index: int) -> str:
+    """Three-digit label of one sweep chunk (the workflow's ``{chunk}`` wildcard).
+
+    Parameters
+    ----------
+    index : int
+        Chunk index, 0-based, below 1000.
+
+    Returns
+    -------
+    str
+        ``"007"`` for index 7.
+
+    Raises
+    ------
+    ValueError
+        If the index is negative or above 999.
+    """
     if not 0 <= int(index) <= 999:
         raise ValueError(f"chunk index must be in 0..999, got {index!r}")
-    return f"maps_{int(index):03d}.nc"
+    return f"{int(index):03d}"
+
+
+def figure_name(name: str) -> str:
+    """Path of a figure relative to its folder of results: ``figures/{name}``."""
+    return f"{FIGURES_DIR}/{name}"
+
+
+def log_name(job: str) -> str:
+    """Path of a job's log relative to its folder of results: ``logs/{job}.log``."""
+    return f"{LOGS_DIR}/{job}.log"
+
+
+def energy_pattern(results_dir: str | Path, name: str, energy: str = "{energy}") -> str:
+    """Path pattern of a result of one energy, for the Snakemake rules.
+
+    Parameters
+    ----------
+    results_dir : str or Path
+        Root of the results.
+    name : str
+        File name relative to the energy folder (e.g. :data:`MAPS`, ``figure_name(...)``).
+    energy : str, optional
+        Text of the energy: the ``{energy}`` wildcard by default, ``"{{energy}}"`` inside
+        ``expand``, or a formatted energy (:func:`format_energy`).
+
+    Returns
+    -------
+    str
+        ``"{results_dir}/E{energy}/{name}"``.
+    """
+    return f"{str(results_dir).rstrip('/')}/{ENERGY_PREFIX}{energy}/{name}"
 
 
 def results_root(default: str | Path = "results") -> Path:
@@ -211,8 +312,6 @@ def results_root(default: str | Path = "results") -> Path:
     Notebooks and scripts call this instead of writing a path, so that the book can
     be built on any workflow run (the test suite builds it on a tiny one).
     """
-    import os
-
     return Path(os.environ.get(RESULTS_ENV) or default)
 
 
@@ -223,8 +322,6 @@ def book_energy(results_dir: str | Path | None = None) -> float:
     config's ``book_energy``); else the only ``E*`` folder of ``results_dir``; else
     the paper's 820 J.
     """
-    import os
-
     if os.environ.get(BOOK_ENERGY_ENV):
         return float(os.environ[BOOK_ENERGY_ENV])
     root = Path(results_dir) if results_dir is not None else results_root()

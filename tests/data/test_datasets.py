@@ -1,24 +1,31 @@
-"""Maps datasets: angle grid and chunks, CF attributes, provenance, merging, paths."""
+"""Maps datasets: angle grid and chunks, CF attributes, provenance, merging."""
 
 import numpy as np
 import pytest
 import xarray as xr
 
 from slipgait import OUTCOME_NAMES, Params, Tolerances
-from slipgait.data.attrs import DATASET_VARIABLES, VARIABLE_ATTRS, apply_cf_attrs, cf_attrs
+from slipgait.analyses.terms import STABLE_VY_TOL, VIABILITY_THRESHOLD
+from slipgait.data.attrs import (
+    DATASET_VARIABLES,
+    GAIT_DIM,
+    PAIR_DIM,
+    VARIABLE_ATTRS,
+    apply_cf_attrs,
+    cf_attrs,
+)
 from slipgait.data.datasets import (
     alpha_grid,
     chunk_alphas,
     chunk_bounds,
     maps_dataset,
     merge_maps,
-    params_from_attrs,
     sweep_maps,
-    tolerances_from_attrs,
 )
 from slipgait.data.io import open_dataset, write_netcdf
-from slipgait.data.paths import energy_tag, format_energy, parse_energy_tag, result_path
+from slipgait.data.provenance import params_from_attrs, tolerances_from_attrs, with_provenance
 from slipgait.mesh import disk_mesh
+from slipgait.vocabulary import GAITS, TRANSITION_PAIRS, Family, Gait, Outcome, is_success
 
 P = Params()
 TOL = Tolerances()
@@ -112,10 +119,10 @@ def test_maps_dataset_layout(maps, mesh):
 
 
 def test_maps_content(maps):
-    for fam in ("R", "D"):
+    for fam in (f.prefix for f in Family):
         outcome = maps[f"{fam}_outcome"].values
         assert outcome.min() >= 0 and outcome.max() < len(OUTCOME_NAMES)
-        ok = outcome == 0
+        ok = is_success(outcome)
         assert ok.any(), f"no successful {fam} step"
         # successes have finite images on the disk, failures NaN
         r, vy = maps[f"{fam}_r"].values, maps[f"{fam}_vy"].values
@@ -123,12 +130,12 @@ def test_maps_content(maps):
         assert bool(np.all(P.on_disk(r[ok], vy[ok])))
         assert np.all(maps[f"{fam}_step_time"].values[ok] > 0)
         assert np.all(maps[f"{fam}_energy_error"].values[ok] < 1e-6)
-    gait = maps["D_gait"].values[maps["D_outcome"].values == 0]
-    assert set(np.unique(gait)) <= {2, 3}
+    gait = maps["D_gait"].values[is_success(maps["D_outcome"].values)]
+    assert set(np.unique(gait)) <= {Gait.W.code, Gait.GR.code}
     # points with r >= r0 are outside the stance domain
     outside = maps["r"].values >= P.r0
     assert outside.any()
-    assert np.all(maps["R_outcome"].values[:, outside] == 10)
+    assert np.all(maps["R_outcome"].values[:, outside] == Outcome.OUTSIDE_STANCE_DOMAIN)
 
 
 def test_cf_attributes(maps):
@@ -253,7 +260,7 @@ def test_registry_covers_every_dataset():
 def test_apply_cf_attrs_does_not_touch_input():
     ds = xr.Dataset(
         {"steps": (("gait", "point"), np.zeros((3, 2), dtype=np.int16))},
-        coords={"gait": ["R", "W", "GR"]},
+        coords={"gait": list(GAITS)},
     )
     ds["steps"].attrs["comment"] = "kept"
     out = apply_cf_attrs(ds)
@@ -262,27 +269,24 @@ def test_apply_cf_attrs_does_not_touch_input():
     assert "long_name" in out["gait"].attrs
 
 
-# --- paths -------------------------------------------------------------------------------
+def test_long_names_quote_the_shared_constants():
+    assert "|vy| < 1e-3 m s-1" in cf_attrs("alpha_to_stable")["long_name"]
+    assert STABLE_VY_TOL == 1e-3 and VIABILITY_THRESHOLD == 2.0
+    assert "V(2 degree)" in cf_attrs("transition_alpha")["long_name"]
+    assert "at least 2 degree (V(2 degree))" in cf_attrs("frac_viable_2deg")["long_name"]
+    assert GAIT_DIM == GAITS and PAIR_DIM == tuple(p.label for p in TRANSITION_PAIRS)
+    outcome = cf_attrs("R_outcome")
+    assert outcome["flag_values"] == [int(o) for o in Outcome]
+    assert outcome["flag_meanings"].split() == [o.label for o in Outcome]
 
 
-@pytest.mark.parametrize(
-    "energy, tag",
-    [(820, "E820"), (820.0, "E820"), (820.5, "E820.5"), (780.25, "E780.25"), (1000, "E1000")],
-)
-def test_energy_tags(energy, tag):
-    assert energy_tag(energy) == tag
-    assert parse_energy_tag(tag) == float(energy)
-    assert parse_energy_tag(f"results/{tag}") == float(energy)
-    assert result_path("results", energy, "maps.nc").as_posix() == f"results/{tag}/maps.nc"
-
-
-@pytest.mark.parametrize("bad", [0.0, -5.0, float("nan"), float("inf"), 1e20])
-def test_energy_format_rejects(bad):
-    with pytest.raises(ValueError):
-        format_energy(bad)
-
-
-@pytest.mark.parametrize("bad", ["820", "Eabc", "E8.2.0", "E-5"])
-def test_parse_energy_tag_rejects(bad):
-    with pytest.raises(ValueError, match="energy folder"):
-        parse_energy_tag(bad)
+def test_mesh_file_gets_cf_attrs(mesh, tmp_path):
+    # the public layer returns the bare mesh; the writer adds the attributes
+    assert mesh["r"].attrs == {} and mesh["triangles"].attrs == {}
+    path = write_netcdf(with_provenance(mesh, P, TOL), tmp_path / "mesh.nc")
+    back = open_dataset(path)
+    assert back["r"].attrs["units"] == "m"
+    assert back["vy"].attrs["units"] == "m s-1"
+    assert back["r_hat"].attrs["units"] == "m"
+    assert "long_name" in back["triangles"].attrs
+    assert back.attrs["L"] == pytest.approx(P.L) and params_from_attrs(back) == P

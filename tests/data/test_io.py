@@ -1,9 +1,6 @@
-"""Atomic writes and provenance attributes."""
+"""Atomic writes of netCDF, JSON and figures; CF attributes applied on write."""
 
-import datetime as dt
 import json
-import os
-import subprocess
 from pathlib import Path
 
 import matplotlib
@@ -15,9 +12,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import xarray as xr  # noqa: E402
 
-import slipgait  # noqa: E402
-from slipgait import Params, Tolerances  # noqa: E402
 from slipgait.data import io as sio  # noqa: E402
+from slipgait.data.attrs import apply_cf_attrs, cf_attrs  # noqa: E402
 
 
 def _dataset():
@@ -36,7 +32,8 @@ def test_netcdf_round_trip_and_no_temp_left(tmp_path):
     path = tmp_path / "sub" / "maps.nc"
     assert sio.write_netcdf(_dataset(), path) == path
     back = sio.open_dataset(path)
-    xr.testing.assert_identical(back, _dataset())
+    # the writer adds the registered CF attributes, nothing else
+    xr.testing.assert_identical(back, apply_cf_attrs(_dataset()))
     assert _leftovers(path.parent) == []
     # the loaded dataset does not keep the file open: it can be replaced at once
     sio.write_netcdf(_dataset() * 2, path)
@@ -47,7 +44,7 @@ def test_failed_write_leaves_old_file_and_no_temp(tmp_path):
     path = tmp_path / "maps.nc"
     sio.write_netcdf(_dataset(), path)
     before = path.read_bytes()
-    bad = xr.Dataset({"x": ("n", np.array([object()], dtype=object))})
+    bad = xr.Dataset({"R_step_time": ("n", np.array([object()], dtype=object))})
     with pytest.raises(Exception):  # noqa: B017 - netCDF4 / xarray raise various types
         sio.write_netcdf(bad, path)
     assert path.read_bytes() == before
@@ -111,44 +108,26 @@ def test_save_figure_png(tmp_path):
     assert _leftovers(tmp_path) == []
 
 
-def test_provenance_attrs_fields():
-    p = Params(energy=830.0)
-    tol = Tolerances(rtol=1e-9, atol=1e-11, t_max=4.0)
-    attrs = sio.provenance_attrs(p, tol)
-    assert attrs["param_energy"] == 830.0
-    assert attrs["param_m"] == 80.0 and attrs["param_k"] == 15000.0
-    assert attrs["param_r0"] == 1.0 and attrs["param_g"] == 9.81
-    assert attrs["tolerance_rtol"] == 1e-9 and attrs["tolerance_t_max"] == 4.0
-    assert attrs["slipgait_version"] == slipgait.__version__
-    created = dt.datetime.fromisoformat(attrs["created"])
-    assert created.utcoffset() == dt.timedelta(0)
-    assert abs((dt.datetime.now(dt.UTC) - created).total_seconds()) < 60
-    # flat values only, so they fit netCDF attributes and JSON
-    assert all(isinstance(v, int | float | str) for v in attrs.values())
-
-
-def test_git_commit_matches_checkout():
-    repo = Path(slipgait.__file__).resolve().parent
-    head = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=repo, capture_output=True, text=True, check=True
-    ).stdout.strip()
-    commit = sio.git_commit()
-    assert commit.split("-")[0] == head
-
-
-def test_git_commit_unknown_outside_checkout(tmp_path, monkeypatch):
-    monkeypatch.setenv("GIT_CEILING_DIRECTORIES", str(tmp_path.parent))
-    assert sio.git_commit(tmp_path) == "unknown"
-    monkeypatch.setenv("PATH", str(tmp_path))  # no git executable at all
-    assert sio.git_commit() == "unknown"
-
-
-def test_provenance_in_written_file(tmp_path):
-    p, tol = Params(), Tolerances()
+def test_write_netcdf_applies_cf_attrs_once(tmp_path):
     ds = _dataset()
-    ds.attrs.update(sio.provenance_attrs(p, tol))
-    sio.write_netcdf(ds, tmp_path / "x.nc")
-    back = sio.open_dataset(tmp_path / "x.nc")
-    assert back.attrs["param_energy"] == 820.0
-    assert back.attrs["git_commit"] == ds.attrs["git_commit"]
-    assert os.path.getsize(tmp_path / "x.nc") > 0
+    ds["R_outcome"] = (("alpha", "point"), np.zeros((2, 2), dtype=np.int8))
+    sio.write_netcdf(ds, tmp_path / "a.nc")
+    sio.write_netcdf(apply_cf_attrs(apply_cf_attrs(ds)), tmp_path / "b.nc")
+    a, b = sio.open_dataset(tmp_path / "a.nc"), sio.open_dataset(tmp_path / "b.nc")
+    xr.testing.assert_identical(a, b)
+    assert a["R_step_time"].attrs["units"] == cf_attrs("R_step_time")["units"]
+    assert a["alpha"].attrs["units"] == "degree"
+    assert a["R_outcome"].attrs["flag_values"].dtype == np.int8
+    assert ds["R_step_time"].attrs == {}  # the caller's dataset is not modified
+
+
+def test_write_netcdf_refuses_unregistered_variable(tmp_path):
+    bad = xr.Dataset({"not_registered": ("n", np.zeros(2))})
+    with pytest.raises(ValueError, match="not_registered"):
+        sio.write_netcdf(bad, tmp_path / "x.nc")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_nan_to_none_nested():
+    doc = {"a": (1.0, float("inf")), 2: [np.float32("nan"), {"b": np.array([np.nan, 3.0])}]}
+    assert sio.nan_to_none(doc) == {"a": [1.0, None], "2": [None, {"b": [None, 3.0]}]}

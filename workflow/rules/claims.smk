@@ -4,12 +4,14 @@
 
 rule claims:
     input:
-        maps=f"{RESULTS}/E{{energy}}/maps.nc",
-        regions=f"{RESULTS}/E{{energy}}/regions.nc",
+        maps=energy_path(MAPS),
+        regions=energy_path(REGIONS),
+        # the area weights of the fractions of the disk and the triangles of the plateau
+        mesh=energy_path(MESH),
     output:
-        f"{RESULTS}/E{{energy}}/claims.json",
+        energy_path(CLAIMS),
     log:
-        f"{RESULTS}/E{{energy}}/logs/claims.log",
+        energy_log("claims"),
     params:
         model=model_params,
         tolerances=tolerance_params,

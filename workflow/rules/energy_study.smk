@@ -8,32 +8,27 @@
 
 import re
 
-from slipgait.analyses.energy_study import (
-    ENERGY_STUDY,
-    ENERGY_STUDY_FIGURES,
-    ENERGY_SUMMARY,
-    FIXED_POINTS,
-)
+# file names: ENERGY_STUDY, ENERGY_STUDY_FIGURES, ENERGY_SUMMARY, FIXED_POINTS from
+# slipgait.data.paths (imported in common.smk)
 
 
 rule energy_summary:
     input:
-        regions=f"{RESULTS}/E{{energy}}/regions.nc",
-        mesh=f"{RESULTS}/E{{energy}}/mesh.nc",
-        maps=f"{RESULTS}/E{{energy}}/maps.nc",
+        regions=energy_path(REGIONS),
+        mesh=energy_path(MESH),
+        maps=energy_path(MAPS),
         # the energy's fixed points if some rule of the workflow writes E{energy}/fixed_points.nc
         # (an empty list otherwise); evaluated once all rules are defined
         fixed_points=lambda wildcards: [
-            f"{RESULTS}/E{wildcards.energy}/{FIXED_POINTS}"
+            energy_path(FIXED_POINTS, wildcards.energy)
             for rule in workflow.rules
             for pattern in rule.output
-            if re.sub(r"\{energy[^}]*\}", "{energy}", str(pattern))
-            == f"{RESULTS}/E{{energy}}/{FIXED_POINTS}"
+            if re.sub(r"\{energy[^}]*\}", "{energy}", str(pattern)) == energy_path(FIXED_POINTS)
         ][:1],
     output:
-        f"{RESULTS}/E{{energy}}/{ENERGY_SUMMARY}",
+        energy_path(ENERGY_SUMMARY),
     log:
-        f"{RESULTS}/E{{energy}}/logs/energy_summary.log",
+        energy_log("energy_summary"),
     params:
         model=model_params,
         tolerances=tolerance_params,
@@ -51,12 +46,12 @@ rule energy_summary:
 
 rule energy_study:
     input:
-        summaries=expand(f"{RESULTS}/E{{energy}}/{ENERGY_SUMMARY}", energy=ENERGIES),
+        summaries=[energy_path(ENERGY_SUMMARY, energy) for energy in ENERGIES],
     output:
-        study=f"{RESULTS}/{ENERGY_STUDY}",
-        figures=expand(f"{RESULTS}/figures/{{name}}", name=ENERGY_STUDY_FIGURES),
+        study=results_path(ENERGY_STUDY),
+        figures=[results_path(figure_name(name)) for name in ENERGY_STUDY_FIGURES],
     log:
-        f"{RESULTS}/logs/energy_study.log",
+        results_path(log_name("energy_study")),
     threads: 1
     resources:
         mem_mb=lambda wildcards, attempt: 1000 * attempt,

@@ -5,10 +5,10 @@
 
 rule fixed_points:
     output:
-        dataset=f"{RESULTS}/E{{energy}}/fixed_points.nc",
-        figure=f"{RESULTS}/E{{energy}}/figures/fixed_points.png",
+        dataset=energy_path(FIXED_POINTS),
+        figure=energy_path(figure_name(FIXED_POINTS_FIGURE)),
     log:
-        f"{RESULTS}/E{{energy}}/logs/fixed_points.log",
+        energy_log("fixed_points"),
     params:
         model=model_params,
         tolerances=tolerance_params,

@@ -6,7 +6,8 @@ from _wflog import run
 
 from slipgait import Params, Tolerances
 from slipgait.analyses.claims import evaluate_claims
-from slipgait.data.io import open_dataset, provenance_attrs, write_json
+from slipgait.data.io import open_dataset, write_json
+from slipgait.data.provenance import provenance_attrs
 
 LOG = logging.getLogger("slipgait.workflow")
 
@@ -16,7 +17,8 @@ def main(smk) -> None:
     tol = Tolerances(**smk.params.tolerances)
     maps = open_dataset(smk.input.maps)
     regions = open_dataset(smk.input.regions)
-    claims = evaluate_claims(maps, regions, params)
+    mesh = open_dataset(smk.input.mesh)
+    claims = evaluate_claims(maps, regions, params, mesh)
     for claim in claims:
         LOG.info("%s", claim)
     document = {
@@ -25,6 +27,7 @@ def main(smk) -> None:
         "regions_max_steps": regions.attrs.get("max_steps"),
         "claims": claims,
     }
+    # NaN in the measured numbers becomes null here, in the data layer's one JSON writer
     write_json(document, smk.output[0])
 
 

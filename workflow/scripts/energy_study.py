@@ -10,13 +10,11 @@ from pathlib import Path
 from _wflog import run
 
 from slipgait import Params, Tolerances
-from slipgait.analyses.energy_study import (
-    coexistence_summary,
-    collect_energy_study,
-    summarize_energy,
-    write_energy_figures,
-)
+from slipgait.analyses.energy_study import coexistence_summary, summarize_energy
+from slipgait.data.energy_study import join_energy_summaries
 from slipgait.data.io import open_dataset, write_netcdf
+from slipgait.data.provenance import with_provenance
+from slipgait.plots.energy_study import write_energy_figures
 
 LOG = logging.getLogger("slipgait.workflow")
 
@@ -47,11 +45,11 @@ def summary(smk) -> None:
     ):
         values = {str(g): round(float(ds[name].sel(gait=g)), 4) for g in ds["gait"].values}
         LOG.info("%s: %s", name, values)
-    write_netcdf(ds, smk.output[0])
+    write_netcdf(with_provenance(ds, params, tol), smk.output[0])
 
 
 def study(smk) -> None:
-    ds = collect_energy_study(list(smk.input.summaries))
+    ds = join_energy_summaries(list(smk.input.summaries))
     LOG.info("energies %s J", ds["energy"].values.tolist())
     for key, value in coexistence_summary(ds).items():
         LOG.info("%s: %s", key, value)

@@ -5,15 +5,21 @@ as a constant or a small function, and every other module (and the book) uses it
 
 Stable set
     The paper's E_inf neighbourhood of Fig. OneStepRegion: points of the section S with
-    ``|vy| < STABLE_VY_TOL`` = 1e-3 m/s (:func:`in_stable_set`).
+    ``|vy| < STABLE_VY_TOL`` = 1e-3 m/s (:func:`in_stable_set`; in words
+    :data:`STABLE_SET_TEXT`).
 V(2 degree)
     Points whose longest run of successful grid angles is at least ``VIABILITY_THRESHOLD``
     = 2 degree wide (:func:`is_viable`): the objective regions of Fig. TransRegion.
 Plateau (the stand-in for E_inf)
     A vertex is *at the cap* (on the plateau) if it makes ``max_steps`` consecutive steps of
     a gait under some constant angle (:func:`at_cap`); the paper's cap is
-    ``PAPER_MAX_STEPS`` = 25. A gait *has a plateau* at a grid angle if at least one mesh
-    vertex is at the cap under that angle.
+    ``PAPER_MAX_STEPS`` = 25. The *plateau* of a gait is the set of its vertices at the cap;
+    its size is its fraction of the disk (below), positive iff one vertex is at the cap. A
+    gait *has a plateau at* a grid angle if at least one mesh vertex is at the cap under that
+    angle (the maximum over the angles of the constant-angle counts is the vertex's count, so
+    a gait has plateau angles iff its plateau is not empty). The plateau *is an area* (the
+    claims' reading of the paper's "there is a plateau", as opposed to isolated vertices) if
+    at least one mesh triangle has its three vertices on it (:func:`plateau_triangles`).
 Fraction of the disk (area-weighted on the mesh)
     The size of a set of mesh vertices is the integral over the energy disk (hat coordinates,
     where the disk is round) of the piecewise-linear interpolant, on the mesh triangles, of
@@ -32,6 +38,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "PAPER_MAX_STEPS",
+    "STABLE_SET_TEXT",
     "STABLE_VY_TOL",
     "VIABILITY_THRESHOLD",
     "at_cap",
@@ -39,11 +46,22 @@ __all__ = [
     "disk_fraction_below",
     "in_stable_set",
     "is_viable",
+    "plateau_triangles",
     "vertex_areas",
 ]
 
 #: Neighbourhood of the stable set: |vy| below this on the section [m/s].
 STABLE_VY_TOL = 1e-3
+
+
+def _short_sci(value: float) -> str:
+    """A number in short scientific notation (1e-3), as the records write it."""
+    mantissa, exponent = f"{value:e}".split("e")
+    return f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent)}"
+
+
+#: The stable set in words, as the claims' criteria and sentences write it.
+STABLE_SET_TEXT = f"|vy| < {_short_sci(STABLE_VY_TOL)} m/s"
 
 #: Width of the viable window that makes V(2 degree) [degree].
 VIABILITY_THRESHOLD = 2.0
@@ -66,6 +84,25 @@ def is_viable(viability: ArrayLike, threshold: float = VIABILITY_THRESHOLD) -> N
 def at_cap(steps: ArrayLike, max_steps: int) -> NDArray[np.bool_]:
     """True where a step count [-] reached the cap ``max_steps`` (the plateau)."""
     return np.asarray(steps) >= int(max_steps)
+
+
+def plateau_triangles(on_plateau: ArrayLike, triangles: ArrayLike) -> NDArray[np.bool_]:
+    """True for the mesh triangles whose three vertices are all on the plateau.
+
+    Parameters
+    ----------
+    on_plateau : array_like of bool
+        Vertices at the cap (:func:`at_cap`), shape (n_point,).
+    triangles : array_like
+        Vertex indices of the triangles, shape (n_triangle, 3).
+
+    Returns
+    -------
+    numpy.ndarray
+        Bool, shape (n_triangle,); the plateau *is an area* if any is True.
+    """
+    member = np.asarray(on_plateau, dtype=bool)
+    return np.all(member[np.asarray(triangles, dtype=np.int64)], axis=1)
 
 
 def vertex_areas(r_hat: ArrayLike, vy_hat: ArrayLike, triangles: ArrayLike) -> NDArray[np.float64]:

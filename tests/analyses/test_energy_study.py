@@ -10,17 +10,20 @@ import xarray as xr
 from scipy.integrate import quad
 
 import slipgait
-from slipgait.analyses import energy_study
-from slipgait.data import attrs
-from slipgait.data.attrs import GAIT_DIM, PAIR_DIM
+from slipgait.analyses import energy_study, terms
+from slipgait.analyses.regions import compute_regions
+from slipgait.data.attrs import apply_cf_attrs
+from slipgait.data.datasets import sweep_maps
+from slipgait.data.paths import ENERGY_STUDY_FIGURES
 from slipgait.mesh import disk_mesh
+from slipgait.plots.energy_study import write_energy_figures
+from slipgait.vocabulary import GAITS, TRANSITION_PAIRS
+
+PAIRS = tuple(p.label for p in TRANSITION_PAIRS)
 
 
-def test_registry_holds_every_energy_study_variable():
-    for name in ("energy", *attrs.DATASET_VARIABLES["energy_study"]):
-        entry = attrs.cf_attrs(name)
-        assert entry["long_name"], name
-        assert ("units" in entry) != ("flag_values" in entry), name
+def _weights(mesh: xr.Dataset) -> np.ndarray:
+    return terms.vertex_areas(mesh["r_hat"].values, mesh["vy_hat"].values, mesh["triangles"].values)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -47,26 +50,26 @@ def _regions(
     max_steps: int = 25,
 ) -> xr.Dataset:
     n = mesh.sizes["point"]
-    nan_g = {g: [np.nan] * n for g in GAIT_DIM}
+    nan_g = {g: [np.nan] * n for g in GAITS}
     return xr.Dataset(
         {
-            "steps": (("gait", "point"), np.array([steps.get(g, [0] * n) for g in GAIT_DIM])),
+            "steps": (("gait", "point"), np.array([steps.get(g, [0] * n) for g in GAITS])),
             "viability": (
                 ("gait", "point"),
-                np.array([viability.get(g, nan_g[g]) for g in GAIT_DIM], dtype=float),
+                np.array([viability.get(g, nan_g[g]) for g in GAITS], dtype=float),
             ),
             "alpha_to_stable": (
                 ("gait", "point"),
-                np.array([alpha_to_stable.get(g, nan_g[g]) for g in GAIT_DIM], dtype=float),
+                np.array([alpha_to_stable.get(g, nan_g[g]) for g in GAITS], dtype=float),
             ),
             "transition_alpha": (
                 ("pair", "point"),
-                np.array([transition.get(p, [np.nan] * n) for p in PAIR_DIM], dtype=float),
+                np.array([transition.get(p, [np.nan] * n) for p in PAIRS], dtype=float),
             ),
         },
         coords={
-            "gait": ("gait", list(GAIT_DIM)),
-            "pair": ("pair", list(PAIR_DIM)),
+            "gait": ("gait", list(GAITS)),
+            "pair": ("pair", list(PAIRS)),
             "r_hat": ("point", mesh["r_hat"].values),
             "vy_hat": ("point", mesh["vy_hat"].values),
         },
@@ -75,14 +78,14 @@ def _regions(
 
 
 def test_vertex_areas_of_two_triangles():
-    w = energy_study.vertex_areas(_square_mesh())
+    w = _weights(_square_mesh())
     np.testing.assert_allclose(w, [1 / 3, 1 / 6, 1 / 3, 1 / 6], rtol=0, atol=1e-15)
 
 
 def test_vertex_areas_integrate_linear_fields_on_the_disk():
     p = slipgait.Params()
     mesh = disk_mesh(p, 400)
-    w = energy_study.vertex_areas(mesh)
+    w = _weights(mesh)
     # the meshed polygon is inscribed in the circle: its area is just below pi L^2
     n_b = int(mesh.attrs["n_boundary"])
     polygon = 0.5 * n_b * p.L**2 * math.sin(2.0 * math.pi / n_b)
@@ -96,7 +99,9 @@ def test_vertex_areas_rejects_bad_triangles():
     mesh = _square_mesh()
     mesh["triangles"].values[0, 0] = 7
     with pytest.raises(ValueError, match="vertex index"):
-        energy_study.vertex_areas(mesh)
+        _weights(mesh)
+    with pytest.raises(ValueError, match="vertex index"):
+        energy_study.region_sizes(_regions({}, {}, {}, {}, mesh), mesh)
 
 
 def test_region_sizes_of_known_regions():
@@ -163,12 +168,12 @@ def test_disk_fraction_below_matches_quadrature(d_over_l):
     upper = min(max(d, -L), L)
     area, _ = quad(lambda x: 2.0 * math.sqrt(max(L * L - x * x, 0.0)), -L, upper)
     expected = area / (math.pi * L * L)
-    assert energy_study.disk_fraction_below(L, d) == pytest.approx(expected, abs=1e-10)
+    assert terms.disk_fraction_below(L, d) == pytest.approx(expected, abs=1e-10)
 
 
 def test_disk_fraction_below_rejects_bad_radius():
     with pytest.raises(ValueError, match="radius"):
-        energy_study.disk_fraction_below(0.0, 0.1)
+        terms.disk_fraction_below(0.0, 0.1)
 
 
 def test_flagged_intervals_and_angle_range():
@@ -222,7 +227,7 @@ def test_self_stable_angles_any_branch_counts():
 def test_self_stable_ranges_prefer_the_refined_attributes():
     fp = xr.Dataset(
         {"stable": (("gait", "alpha"), np.zeros((3, 2), np.int8))},
-        coords={"gait": ("gait", list(GAIT_DIM)), "alpha": ("alpha", [60.0, 70.0])},
+        coords={"gait": ("gait", list(GAITS)), "alpha": ("alpha", [60.0, 70.0])},
         attrs={
             "self_stable_ranges_R": "[]",
             "self_stable_ranges_W": "[[66.25, 71.5], [80.0, 80.5]]",
@@ -277,10 +282,12 @@ def test_summary_without_plateau_or_fixed_points():
     p = slipgait.Params(energy=820.0)
     assert float(s["L"]) == pytest.approx(p.L)
     assert float(s["frac_stance_domain"]) == pytest.approx(
-        energy_study.disk_fraction_below(p.L, p.m * p.g / p.k)
+        terms.disk_fraction_below(p.L, p.m * p.g / p.k)
     )
-    assert s["frac_finite_stable"].attrs["units"] == "1"
-    assert s.attrs["param_energy"] == 820.0 and int(s.attrs["max_steps"]) == 25
+    # bare: every variable is registered, so the data layer can describe it when it writes
+    assert "units" not in s["frac_finite_stable"].attrs and "param_energy" not in s.attrs
+    assert apply_cf_attrs(s)["frac_finite_stable"].attrs["units"] == "1"
+    assert int(s.attrs["max_steps"]) == 25 and s.attrs["viability_threshold"] == 2.0
 
 
 def test_summary_rejects_inputs_of_another_energy():
@@ -302,7 +309,7 @@ def test_summary_rejects_inputs_of_another_energy():
 def test_summary_takes_stable_angles_from_fixed_points():
     fp = xr.Dataset(
         {"stable": (("gait", "alpha"), np.array([[0, 0, 0], [0, 1, 1], [0, 0, 0]], np.int8))},
-        coords={"gait": ("gait", list(GAIT_DIM)), "alpha": ("alpha", [66.0, 68.0, 70.0])},
+        coords={"gait": ("gait", list(GAITS)), "alpha": ("alpha", [66.0, 68.0, 70.0])},
     )
     s = _synthetic_summary(820.0, [0, 0, 0, 0], False, fixed=fp)
     assert int(s["has_fixed_points"]) == 1
@@ -325,28 +332,20 @@ def test_summary_takes_stable_angles_from_fixed_points():
     )
 
 
-def test_collect_sorts_energies_and_checks_settings(tmp_path):
+def test_collect_sorts_energies_and_checks_the_analysis_settings():
     a = _synthetic_summary(840.0, [24, 0, 0, 0], False)
     b = _synthetic_summary(800.0, [0, 0, 0, 0], True)
-    path = tmp_path / "E840_summary.nc"
-    slipgait.data.io.write_netcdf(a, path)
-    study = energy_study.collect_energy_study([path, b])
+    study = energy_study.collect_energy_study([a, b])
     np.testing.assert_array_equal(study["energy"].values, [800.0, 840.0])
     assert study["frac_finite_stable"].dims == ("energy", "gait")
     assert study["plateau"].dims == ("energy", "gait", "alpha")
     np.testing.assert_allclose(study["frac_at_least_one_step"].sel(gait="W").values, [0.0, 1 / 3])
     np.testing.assert_array_equal(study["n_transition_points"].sel(pair="W->R").values, [1, 0])
-    assert study["energy"].attrs["units"] == "J"
-    assert "param_energy" not in study.attrs and study.attrs["param_m"] == 80.0
-    assert int(study.attrs["max_steps"]) == 25
+    assert int(study.attrs["max_steps"]) == 25 and int(study.attrs["n_point"]) == 4
     with pytest.raises(ValueError, match="more than once"):
         energy_study.collect_energy_study([a, a])
     with pytest.raises(ValueError, match="no energy summaries"):
         energy_study.collect_energy_study([])
-    other = a.copy()
-    other.attrs = {**a.attrs, "param_k": 20000.0}
-    with pytest.raises(ValueError, match="param_k"):
-        energy_study.collect_energy_study([b, other])
     other = a.copy()
     other.attrs = {**a.attrs, "max_steps": np.int32(10)}
     with pytest.raises(ValueError, match="max_steps"):
@@ -370,7 +369,7 @@ def _study(**variables) -> xr.Dataset:
         data[name] = (data[name][0], np.asarray(values))
     return xr.Dataset(
         data,
-        coords={"energy": energies, "gait": list(GAIT_DIM), "pair": list(PAIR_DIM)},
+        coords={"energy": energies, "gait": list(GAITS), "pair": list(PAIRS)},
     )
 
 
@@ -410,9 +409,6 @@ def test_coexistence_summary_needs_the_variables():
 
 @pytest.fixture(scope="module")
 def real_energy():
-    from slipgait.analyses.regions import compute_regions
-    from slipgait.data.datasets import sweep_maps
-
     p = slipgait.Params(energy=820.0)
     tol = slipgait.Tolerances()
     mesh = disk_mesh(p, 150)
@@ -426,7 +422,7 @@ def test_plateau_angles_equal_brute_force(real_energy):
     flags = energy_study.plateau_angles(regions, maps, p, tol, first_batch=1)
     alphas = maps["alpha"].values
     r, vy = mesh["r"].values, mesh["vy"].values
-    for g, gait in enumerate(GAIT_DIM):
+    for g, gait in enumerate(GAITS):
         counts = slipgait.constant_alpha_steps(gait, r, vy, alphas, 4, p, tol)
         np.testing.assert_array_equal(flags[g], (counts >= 4).any(axis=1), err_msg=gait)
         # a gait has plateau angles iff it has plateau vertices
@@ -438,8 +434,8 @@ def test_real_summary_and_study(real_energy, tmp_path):
     p, tol, mesh, maps, regions = real_energy
     s = energy_study.summarize_energy(regions, mesh, maps, p, tol, threads=1)
     steps = regions["steps"].transpose("gait", "point").values
-    w = energy_study.vertex_areas(mesh)
-    for g, gait in enumerate(GAIT_DIM):
+    w = _weights(mesh)
+    for g, gait in enumerate(GAITS):
         expected = w[steps[g] >= 4].sum() / w.sum()
         assert float(s["frac_finite_stable"].sel(gait=gait)) == pytest.approx(expected)
         on = s["plateau"].sel(gait=gait).values == 1
@@ -447,6 +443,6 @@ def test_real_summary_and_study(real_energy, tmp_path):
             assert float(s["plateau_alpha_min"].sel(gait=gait)) == maps["alpha"].values[on][0]
     study = energy_study.collect_energy_study([s])
     assert study.sizes["energy"] == 1
-    written = energy_study.write_energy_figures(study, tmp_path / "figures")
-    assert [f.name for f in written] == list(energy_study.ENERGY_STUDY_FIGURES)
+    written = write_energy_figures(apply_cf_attrs(study), tmp_path / "figures")
+    assert [f.name for f in written] == list(ENERGY_STUDY_FIGURES)
     assert all(f.stat().st_size > 10_000 for f in written)

@@ -18,6 +18,7 @@ from slipgait.analyses.fixed_points import (
 )
 from slipgait.data.attrs import DATASET_VARIABLES
 from slipgait.data.io import open_dataset, write_netcdf
+from slipgait.data.provenance import with_provenance
 
 P = Params()
 
@@ -150,20 +151,23 @@ def test_continuation_refines_stable_range():
 def test_dataset_round_trip(tmp_path):
     alphas = np.arange(82.0, 84.1, 1.0)
     curves = fixed_point_curves(alphas, n_grid=301)
-    ds = fixed_points_dataset(curves, P, Tolerances())
+    ds = fixed_points_dataset(curves)
     for name in DATASET_VARIABLES["fixed_points"]:
         assert name in ds
     assert ds["r_star"].dims == ("gait", "branch", "alpha")
     assert ds["eig_re"].dims == ("gait", "branch", "alpha", "eig")
-    assert ds["r_star"].attrs["units"] == "m"
-    path = write_netcdf(ds, tmp_path / "fixed_points.nc")
+    # bare: the data layer adds the CF attributes and the provenance when it writes
+    assert "units" not in ds["r_star"].attrs and "param_energy" not in ds.attrs
+    path = write_netcdf(with_provenance(ds, P, Tolerances()), tmp_path / "fixed_points.nc")
     back = open_dataset(path)
+    assert back["r_star"].attrs["units"] == "m"
     assert int(back["n_fixed_points"].sel(gait="R").sum()) == 3
     assert int(back["stable"].sel(gait="R").sum()) == 0
     assert json.loads(back.attrs["self_stable_ranges_R"]) == []
     r = back["r_star"].sel(gait="R").values
     assert np.isfinite(r).sum() == 3
     assert back.attrs["param_energy"] == 820.0
+    assert back.attrs["self_stable_width_R"] == 0.0 and int(back.attrs["n_grid"]) == 301
 
 
 def test_bad_input():

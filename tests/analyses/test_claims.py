@@ -10,17 +10,20 @@ import pytest
 import xarray as xr
 
 import slipgait
+from slipgait.analyses import terms
 from slipgait.analyses.claims import CLAIM_IDS, evaluate_claims
 from slipgait.data.io import write_json
 from slipgait.mesh import disk_mesh
+from slipgait.vocabulary import GAITS, TRANSITION_PAIRS
 
 CAP = 25
+PAIRS = [p.label for p in TRANSITION_PAIRS]
 
 
 def _regions(mesh: xr.Dataset, steps: dict, viability: dict, stable: dict, trans: dict):
     n = mesh.sizes["point"]
-    gaits = ["R", "W", "GR"]
-    pairs = ["R->GR", "GR->W", "W->GR", "W->R"]
+    gaits = list(GAITS)
+    pairs = PAIRS
     ds = xr.Dataset(
         {
             "steps": (("gait", "point"), np.stack([steps[g] for g in gaits]).astype(np.int16)),
@@ -74,8 +77,8 @@ def test_claims_all_reproduced_by_construction(setup, tmp_path: Path):
     }
     viability = {g: 9.5 * steps[g] / CAP for g in steps}
     stable = {g: np.full(n, 70.0) for g in steps}
-    trans = {p: np.where(rho < 0.5, 65.0, np.nan) for p in ["R->GR", "GR->W", "W->GR", "W->R"]}
-    claims = evaluate_claims(maps, _regions(mesh, steps, viability, stable, trans), params)
+    trans = {p: np.where(rho < 0.5, 65.0, np.nan) for p in PAIRS}
+    claims = evaluate_claims(maps, _regions(mesh, steps, viability, stable, trans), params, mesh)
     assert [c["id"] for c in claims] == list(CLAIM_IDS)
     for c in claims:
         assert set(c) == {
@@ -113,9 +116,10 @@ def test_claims_not_reproduced_are_reported_with_numbers(setup):
     }
     viability = {g: np.where(steps[g] > 0, 20.0 * (1 - rho), np.nan) for g in steps}
     stable = {"R": np.full(n, 80.0), "W": np.full(n, np.nan), "GR": np.full(n, np.nan)}
-    trans = {p: np.full(n, np.nan) for p in ["R->GR", "GR->W", "W->GR", "W->R"]}
+    trans = {p: np.full(n, np.nan) for p in PAIRS}
     trans["GR->W"][a] = 70.0
-    got = _by_id(evaluate_claims(maps, _regions(mesh, steps, viability, stable, trans), params))
+    regions = _regions(mesh, steps, viability, stable, trans)
+    got = _by_id(evaluate_claims(maps, regions, params, mesh))
     assert not got["running_mean_steps"]["reproduced"]
     assert "4.0" in got["running_mean_steps"]["sentence"]
     assert not got["einf_disjoint"]["reproduced"]
@@ -133,7 +137,37 @@ def test_claims_not_reproduced_are_reported_with_numbers(setup):
 def test_claims_reject_incomplete_regions(setup):
     params, mesh, rh, rho, maps = setup
     n = rh.size
-    z = {g: np.zeros(n) for g in ("R", "W", "GR")}
-    ds = _regions(mesh, z, z, z, {p: np.zeros(n) for p in ["R->GR", "GR->W", "W->GR", "W->R"]})
+    z = {g: np.zeros(n) for g in GAITS}
+    ds = _regions(mesh, z, z, z, {p: np.zeros(n) for p in PAIRS})
     with pytest.raises(ValueError, match="steps"):
-        evaluate_claims(maps, ds.drop_vars("steps"), params)
+        evaluate_claims(maps, ds.drop_vars("steps"), params, mesh)
+    with pytest.raises(ValueError, match="triangles"):
+        evaluate_claims(maps, ds, params, mesh.drop_vars("triangles"))
+    with pytest.raises(ValueError, match="vertices"):
+        evaluate_claims(maps, ds, params, disk_mesh(params, 200))
+
+
+def test_fractions_of_the_disk_are_area_weighted(setup):
+    # the claims measure the disk as the energy study does: terms.disk_fraction on the mesh,
+    # not the share of vertices (the boundary circle's vertices are denser than the interior's)
+    params, mesh, rh, rho, maps = setup
+    n = rh.size
+    outer = rho > 0.7
+    steps = {"R": np.full(n, 3), "W": np.where(outer, CAP, 3), "GR": np.full(n, 3)}
+    viability = {g: np.full(n, 5.0) for g in GAITS}
+    stable = {g: np.where(outer, 70.0, np.nan) for g in GAITS}
+    trans = {p: np.full(n, 65.0) for p in PAIRS}
+    got = _by_id(
+        evaluate_claims(maps, _regions(mesh, steps, viability, stable, trans), params, mesh)
+    )
+    w = terms.vertex_areas(mesh["r_hat"].values, mesh["vy_hat"].values, mesh["triangles"].values)
+    area = terms.disk_fraction(outer, w)
+    assert abs(area - outer.mean()) > 1e-3  # the two definitions differ on this mesh
+    plateau = got["plateau_W_GR"]["measured"]["W"]
+    assert plateau["fraction_at_cap"] == pytest.approx(area, rel=1e-12)
+    assert plateau["n_points_at_cap"] == int(outer.sum())
+    measured = got["one_step_extended_region"]["measured"]
+    assert all(measured[f"fraction_{g}"] == pytest.approx(area, rel=1e-12) for g in GAITS)
+    assert got["one_step_almost_any_point"]["measured"]["fraction_union_disk"] == pytest.approx(
+        area, rel=1e-12
+    )

@@ -1,0 +1,123 @@
+"""Jacobian of one gait step by finite differences in the stereographic chart.
+
+Central finite differences of the map in the stereographic chart (:mod:`.chart`): the
+running fixed points lie at the rim of the disk for alpha near 90 degree, where the hat
+coordinates are singular and the stereographic ones are smooth; the eigenvalues of the
+linearised map do not depend on the chart. Where a perturbed step fails (a fixed point next to
+an outcome boundary) the derivative is the one-sided second-order difference on the side that
+succeeds, and NaN if neither side does. The Jacobian in (r, vy) follows by the chain rule.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from slipgait.analyses.fixed_points.chart import (
+    section_from_stereo,
+    stereo_derivative,
+    stereo_from_section,
+)
+from slipgait.maps import step_arrays
+from slipgait.params import Params, Tolerances, check_alpha_deg, check_gait
+from slipgait.vocabulary import is_success
+
+__all__ = ["JACOBIAN_STEP", "JACOBIAN_TOL", "map_jacobian"]
+
+#: Finite-difference step of the Jacobian, relative to the disk radius L [-].
+JACOBIAN_STEP = 1e-5
+#: Integrator tolerances of the steps that enter the Jacobian.
+JACOBIAN_TOL = Tolerances(rtol=1e-12, atol=1e-14)
+
+
+def _perturbed_steps(gait, r, vy, alpha, params, tol, hh):
+    """Steps from the point and from +-h, +-2h in u and in w; images in (u, w) (NaN: failed).
+
+    Row 0 is the point itself, rows 1-4 the offsets -2h, -h, +h, +2h in u, rows 5-8 in w.
+    """
+    u0, w0 = (float(x) for x in stereo_from_section(params, r, vy))
+    offsets = np.array([-2.0, -1.0, 1.0, 2.0]) * hh
+    us = np.concatenate([[u0], u0 + offsets, np.full(4, u0)])
+    ws = np.concatenate([[w0], np.full(4, w0), w0 + offsets])
+    rs, vys = section_from_stereo(params, us, ws)
+    res = step_arrays(gait, rs, vys, np.full(us.size, alpha), params, tol)
+    ok = is_success(res["outcome"]) & np.isfinite(res["r"]) & np.isfinite(res["vy"])
+    img = np.stack(stereo_from_section(params, res["r"], res["vy"]), axis=1)
+    img[~ok] = np.nan
+    return res, ok, img
+
+
+def _stereo_jacobian(ok: NDArray, img: NDArray, hh: float) -> NDArray:
+    """Finite-difference Jacobian in (u, w): central, else one-sided second order, else NaN."""
+    j_st = np.full((2, 2), np.nan)
+    for col, base in ((0, 1), (1, 5)):
+        m2, m1, p1, p2 = (img[base + k] for k in range(4))
+        oks = [ok[base + k] for k in range(4)]
+        if oks[1] and oks[2]:
+            j_st[:, col] = (p1 - m1) / (2.0 * hh)
+        elif ok[0] and oks[2] and oks[3]:
+            j_st[:, col] = (-3.0 * img[0] + 4.0 * p1 - p2) / (2.0 * hh)
+        elif ok[0] and oks[0] and oks[1]:
+            j_st[:, col] = (3.0 * img[0] - 4.0 * m1 + m2) / (2.0 * hh)
+    return j_st
+
+
+def map_jacobian(
+    gait: str,
+    r: float,
+    vy: float,
+    alpha_deg: float,
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+    h: float = JACOBIAN_STEP,
+) -> tuple[NDArray, NDArray]:
+    """Jacobian of one ``gait`` step at (r, vy) and its eigenvalues, by finite differences.
+
+    Parameters
+    ----------
+    gait : {"R", "W", "GR"}
+        Gait map.
+    r, vy : float
+        Section point [m, m/s].
+    alpha_deg : float
+        Angle of attack [degree].
+    params : Params, optional
+        Model parameters (default: paper Table I).
+    tol : Tolerances, optional
+        Integrator tolerances of the perturbed steps (default :data:`JACOBIAN_TOL`).
+    h : float, optional
+        Step in the stereographic coordinates, relative to L [-].
+
+    Returns
+    -------
+    jacobian : numpy.ndarray
+        2 x 2 matrix d(r', vy')/d(r, vy) (rows r', vy'; columns r [m], vy [m/s]); NaN where a
+        derivative could not be formed, or on the rim of the disk.
+    eigenvalues : numpy.ndarray
+        The two eigenvalues (complex), largest modulus first; NaN if the Jacobian has NaN.
+        Computed from the stereographic Jacobian; equal to those of ``jacobian`` at a fixed
+        point (the two are similar matrices there).
+    """
+    params = params or Params()
+    tol = tol or JACOBIAN_TOL
+    gait = check_gait(gait)
+    alpha = check_alpha_deg(alpha_deg)
+    hh = float(h) * params.L
+    res, ok, img = _perturbed_steps(gait, r, vy, alpha, params, tol, hh)
+    j_st = _stereo_jacobian(ok, img, hh)
+    if not np.all(np.isfinite(j_st)):
+        return np.full((2, 2), np.nan), np.full(2, np.nan + 0j)
+    eig = np.linalg.eigvals(j_st)
+    eig = eig[np.argsort(-np.abs(eig), kind="stable")]
+    # chain rule back to (r, vy): J = T_out^-1 J_st T_in
+    t_in = stereo_derivative(params, r, vy)
+    if ok[0]:
+        t_out = stereo_derivative(params, float(res["r"][0]), float(res["vy"][0]))
+    else:
+        t_out = np.full((2, 2), np.nan)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if np.all(np.isfinite(t_out)) and np.all(np.isfinite(t_in)):
+            jac = np.linalg.solve(t_out, j_st @ t_in)
+        else:
+            jac = np.full((2, 2), np.nan)
+    return jac, eig.astype(complex)

@@ -13,25 +13,21 @@ TRANSITION_VERTICES = int(TRANSITION_OPTIONS.get("n_vertices", 300_000))
 # 14 angles x 2 map families x ~80 bytes per entry, a few copies; ~1e5 maps/s per core
 TRANSITION_MEM_MB = int(1000 + TRANSITION_VERTICES * 14 * 2 * 80 * 3 / 1e6)
 TRANSITION_MINUTES = int(10 + TRANSITION_VERTICES * 28 / 1e5 / 60)
-TRANSITION_TARGETS = [
-    "transition_example.json",
-    "figures/transition_sequence.png",
-    "figures/transition_timeseries.png",
-    "figures/transition.gif",
-]
+TRANSITION_TARGETS = [TRANSITION_EXAMPLE, *(figure_name(name) for name in TRANSITION_FIGURES)]
 
 
 rule transition_example:
     input:
-        regions=f"{RESULTS}/E{BOOK_ENERGY}/regions.nc",
-        mesh=f"{RESULTS}/E{BOOK_ENERGY}/mesh.nc",
+        regions=energy_path(REGIONS, BOOK_ENERGY),
+        mesh=energy_path(MESH, BOOK_ENERGY),
     output:
-        json=f"{RESULTS}/E{BOOK_ENERGY}/transition_example.json",
-        sequence=f"{RESULTS}/E{BOOK_ENERGY}/figures/transition_sequence.png",
-        timeseries=f"{RESULTS}/E{BOOK_ENERGY}/figures/transition_timeseries.png",
-        gif=f"{RESULTS}/E{BOOK_ENERGY}/figures/transition.gif",
+        # the names of TRANSITION_FIGURES, in their order
+        json=energy_path(TRANSITION_EXAMPLE, BOOK_ENERGY),
+        sequence=energy_path(figure_name(TRANSITION_FIGURES[0]), BOOK_ENERGY),
+        timeseries=energy_path(figure_name(TRANSITION_FIGURES[1]), BOOK_ENERGY),
+        gif=energy_path(figure_name(TRANSITION_FIGURES[2]), BOOK_ENERGY),
     log:
-        f"{RESULTS}/E{BOOK_ENERGY}/logs/transition_example.log",
+        energy_log("transition_example", BOOK_ENERGY),
     params:
         model={**config["params"], "energy": float(config["book_energy"])},
         tolerances=dict(config["tolerances"]),

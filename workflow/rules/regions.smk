@@ -4,12 +4,12 @@
 
 rule regions:
     input:
-        maps=f"{RESULTS}/E{{energy}}/maps.nc",
-        mesh=f"{RESULTS}/E{{energy}}/mesh.nc",
+        maps=energy_path(MAPS),
+        mesh=energy_path(MESH),
     output:
-        f"{RESULTS}/E{{energy}}/regions.nc",
+        energy_path(REGIONS),
     log:
-        f"{RESULTS}/E{{energy}}/logs/regions.log",
+        energy_log("regions"),
     params:
         model=model_params,
         tolerances=tolerance_params,

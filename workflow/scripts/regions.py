@@ -7,8 +7,8 @@ from _wflog import run
 from slipgait import Params, Tolerances
 from slipgait.analyses.regions import compute_regions
 from slipgait.data.attrs import apply_cf_attrs
-from slipgait.data.datasets import with_provenance
 from slipgait.data.io import open_dataset, write_netcdf
+from slipgait.data.provenance import with_provenance
 
 LOG = logging.getLogger("slipgait.workflow")
 

@@ -19,7 +19,9 @@ from .vocabulary import GAITS, Gait
 
 __all__ = [
     "GAITS",
+    "PAPER_NUMERICS",
     "PARAM_RANGES",
+    "TOLERANCE_CHOICES",
     "TOLERANCE_RANGES",
     "Params",
     "Tolerances",
@@ -54,6 +56,39 @@ TOLERANCE_RANGES: dict[str, tuple[float, float]] = {
 }
 
 
+#: Documented choices of the non-numeric integrator settings; the first is the default.
+#: ``method``: "dop853" (Dormand-Prince 8(5,3), 7th-order dense output) or "rk45"
+#: (Dormand-Prince 5(4) with Shampine's 4th-order dense output: the pair of MATLAB's ode45
+#: and SciPy's RK45). ``events``: "dense" (a guard fires on a sign change between step ends
+#: or on an excursion past zero within a step, seen from the guard's rate) or "step_ends"
+#: (sign changes between step ends only, as ode45 and solve_ivp detect events).
+TOLERANCE_CHOICES: dict[str, tuple[str, ...]] = {
+    "method": ("dop853", "rk45"),
+    "events": ("dense", "step_ends"),
+}
+
+#: Kernel codes of the choices (slots ``T_METHOD``, ``T_EVENTS`` of :mod:`slipgait.core.layout`).
+_CHOICE_CODES: dict[str, dict[str, int]] = {
+    "method": {"dop853": layout.METHOD_DOP853, "rk45": layout.METHOD_RK45},
+    "events": {"dense": layout.EVENTS_DENSE, "step_ends": layout.EVENTS_STEP_ENDS},
+}
+
+#: The paper's numerics (MATLAB ode45 as the paper ran it): see :meth:`Tolerances.paper_numerics`.
+PAPER_NUMERICS: dict[str, float | str] = {
+    "rtol": 1e-6,
+    "atol": 1e-8,
+    "method": "rk45",
+    "events": "step_ends",
+}
+
+
+def _choice_in(name: str, value: object, choices: tuple[str, ...]) -> str:
+    """``value`` if it is one of ``choices``, else a one-line ValueError."""
+    if not isinstance(value, str) or value not in choices:
+        raise ValueError(f"{name} must be one of {', '.join(choices)}, got {value!r}")
+    return value
+
+
 def _number_in(name: str, value: float, lo: float, hi: float) -> float:
     """``value`` as a float if it is a number in [lo, hi], else a one-line ValueError."""
     try:
@@ -69,6 +104,8 @@ def _number_in(name: str, value: float, lo: float, hi: float) -> float:
 class Params:
     """Physical parameters of the bipedal SLIP and the energy of the study.
 
+    Every parameter must lie in its documented range, :data:`PARAM_RANGES`.
+
     Parameters
     ----------
     m : float
@@ -83,8 +120,6 @@ class Params:
         Total mechanical energy [J]; it must exceed :attr:`min_energy`, the
         energy below which the section disk is empty (L^2 <= 0), and not exceed
         :attr:`max_energy`.
-
-    Every parameter must lie in its documented range, :data:`PARAM_RANGES`.
 
     Examples
     --------
@@ -201,26 +236,61 @@ class Params:
 class Tolerances:
     """Integrator settings.
 
+    Every numeric setting must lie in its documented range, :data:`TOLERANCE_RANGES`
+    (the config schema of the workflow states the same ranges), and every other one
+    must be one of :data:`TOLERANCE_CHOICES`.
+
     Parameters
     ----------
     rtol, atol : float
-        Relative and absolute local error tolerances of the Dormand-Prince 8(5,3)
-        integrator. The defaults reproduce a tight-tolerance reference to
-        better than 1e-8 in r and vy on the section.
+        Relative and absolute local error tolerances of the integrator. The
+        defaults reproduce a tight-tolerance reference to better than 1e-8 in r
+        and vy on the section.
     t_max : float
         Time limit of any one chart [s]; beyond it the step fails with
         ``time_limit``.
     max_steps : int
         Integrator steps allowed in one chart, accepted and rejected ones.
+    method : {"dop853", "rk45"}
+        Runge-Kutta pair: Dormand-Prince 8(5,3) with 7th-order dense output
+        (default), or Dormand-Prince 5(4) with Shampine's 4th-order dense output,
+        the pair of MATLAB's ``ode45`` (its step-size control as in SciPy's
+        ``solve_ivp(method="RK45")``: RMS error norm, safety 0.9, factors in
+        [0.2, 10], the same starting step).
+    events : {"dense", "step_ends"}
+        Event rule. ``"dense"`` (default): a guard fires where it crosses zero
+        in its direction, also within one step (an excursion past zero and back
+        seen from the guard's rate). ``"step_ends"``: only where its sign
+        changes between the ends of a step, as ``ode45`` and ``solve_ivp`` find
+        events; a guard that crosses and comes back within a step goes unseen.
+        Either way the event time is then located on the method's dense output.
 
-    Every setting must lie in its documented range, :data:`TOLERANCE_RANGES`; the config
-    schema of the workflow states the same ranges.
+    Examples
+    --------
+    >>> Tolerances.paper_numerics().method
+    'rk45'
     """
 
     rtol: float = 1e-10
     atol: float = 1e-12
     t_max: float = 5.0
     max_steps: int = 100_000
+    method: str = "dop853"
+    events: str = "dense"
+
+    @classmethod
+    def paper_numerics(cls, **overrides: float | str) -> Tolerances:
+        """The paper's numerics: MATLAB ``ode45`` at rtol 1e-6, atol 1e-8.
+
+        Dormand-Prince 5(4) (``method="rk45"``) with events found only by sign
+        changes between step ends (``events="step_ends"``); the time and step
+        limits keep their defaults. ``overrides`` replace any field.
+
+        Returns
+        -------
+        Tolerances
+        """
+        return cls(**{**PAPER_NUMERICS, **overrides})
 
     def __post_init__(self) -> None:
         for name in ("rtol", "atol", "t_max"):
@@ -231,6 +301,13 @@ class Tolerances:
         if steps != int(steps):
             raise ValueError(f"max_steps must be an integer, got {self.max_steps!r}")
         object.__setattr__(self, "max_steps", int(steps))
+        for name, choices in TOLERANCE_CHOICES.items():
+            _choice_in(name, getattr(self, name), choices)
+
+    @property
+    def is_paper_numerics(self) -> bool:
+        """Whether these are the paper's numerics (:meth:`paper_numerics`, any limits)."""
+        return all(getattr(self, k) == v for k, v in PAPER_NUMERICS.items())
 
     def tol_array(self) -> NDArray[np.float64]:
         """Tolerances as the kernels' ``tol`` vector."""
@@ -239,10 +316,12 @@ class Tolerances:
         a[layout.T_ATOL] = self.atol
         a[layout.T_MAX_CHART_TIME] = self.t_max
         a[layout.T_MAX_STEPS] = self.max_steps
+        a[layout.T_METHOD] = _CHOICE_CODES["method"][self.method]
+        a[layout.T_EVENTS] = _CHOICE_CODES["events"][self.events]
         return a
 
-    def as_dict(self) -> dict[str, float]:
-        """Tolerances as a plain dict (for dataset attributes and JSON)."""
+    def as_dict(self) -> dict[str, float | str]:
+        """Tolerances as a plain dict (for dataset attributes and JSON; choices as strings)."""
         return asdict(self)
 
 

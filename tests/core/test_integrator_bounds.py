@@ -42,6 +42,8 @@ def _tol(rtol=1e-10, atol=1e-12, t_max=5.0, max_steps=100_000):
     tol[layout.T_ATOL] = atol
     tol[layout.T_MAX_CHART_TIME] = t_max
     tol[layout.T_MAX_STEPS] = max_steps
+    tol[layout.T_METHOD] = layout.METHOD_DOP853
+    tol[layout.T_EVENTS] = layout.EVENTS_DENSE
     return tol
 
 

@@ -40,6 +40,9 @@ ROUNDOFF = 2.2e-16
 STEP_FLOOR_ULPS = 10.0
 STEP_FLOOR_TIME = 1e-3  # [s]
 
+#: Exponent of the starting step heuristic for DOP853, 1 / (order of the error estimator + 1).
+INITIAL_STEP_EXPONENT = 1.0 / 8.0
+
 # Constants of the starting step heuristic (Hairer's dop853.f, hinit).
 INITIAL_SMALL_NORM = 1e-5
 INITIAL_FALLBACK_STEP = 1e-6  # [s]
@@ -57,10 +60,12 @@ def rms_norm(v, scale):
 
 
 @njit(cache=True)
-def initial_step(chart, t_span, y0, f0, p, rtol, atol, work, f1):
+def initial_step(chart, t_span, y0, f0, p, rtol, atol, work, f1, exponent):
     """Hairer's starting step-size heuristic (Solving ODEs I, II.4) [s].
 
-    ``work`` and ``f1`` are scratch buffers of the state's length.
+    ``exponent`` is 1 / (order of the method's error estimator + 1)
+    (:data:`INITIAL_STEP_EXPONENT` for DOP853). ``work`` and ``f1`` are scratch
+    buffers of the state's length.
     """
     n = y0.shape[0]
     scale = work
@@ -85,7 +90,7 @@ def initial_step(chart, t_span, y0, f0, p, rtol, atol, work, f1):
     if d1 <= INITIAL_TINY_NORM and d2 <= INITIAL_TINY_NORM:
         h1 = max(INITIAL_FALLBACK_STEP, h0 * 1e-3)
     else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+        h1 = (0.01 / max(d1, d2)) ** exponent
     return min(100.0 * h0, h1, t_span)
 
 

@@ -1,20 +1,24 @@
 """Event location on the dense output: which active guard fires first in a step, and when.
 
 A guard fires when it crosses zero in its stated direction. Within an accepted
-step the crossing is found on DOP853's dense output: directly when the guard
-changes sign between the ends of the step, and also when it does not but its
-rate shows an excursion (towards zero at the start, away at the end), in which
-case the extremum is located first and, if it lies past zero, the crossing
-before it. Roots are found with Brent's method (:mod:`slipgait.core.roots`) to
-:data:`EVENT_TIME_TOL` in time.
+step the crossing is found on the method's dense output: directly when the
+guard changes sign between the ends of the step, and, under the default event
+rule (``EVENTS_DENSE``), also when it does not but its rate shows an excursion
+(towards zero at the start, away at the end), in which case the extremum is
+located first and, if it lies past zero, the crossing before it. Under
+``EVENTS_STEP_ENDS`` (``step_ends`` true) only sign changes between step ends
+count, as in MATLAB's ode45 and SciPy's solve_ivp: a guard that crosses zero
+and comes back within one step goes unseen. Roots are found with Brent's
+method (:mod:`slipgait.core.roots`) to :data:`EVENT_TIME_TOL` in time.
 """
 
 import numpy as np
 from numba import njit
 
 from .charts import chart_event_allowed, chart_guard_rates, chart_guards, chart_rhs
-from .dense import dense_coefficients, dense_eval
+from .dense import dense_eval
 from .dop853 import N_STATE
+from .methods import method_dense_coefficients
 from .roots import (
     BRENT_MAX_ITER,
     ROOT_CONVERGED,
@@ -105,8 +109,13 @@ def excursion(direction, g_lo, g_hi, rate_lo, rate_hi):
 
 
 @njit(cache=True)
-def may_fire(direction, g_lo, g_hi, rate_lo, rate_hi):
-    """Cheap test before the dense output is built: a sign change or a possible excursion."""
+def may_fire(direction, g_lo, g_hi, rate_lo, rate_hi, step_ends):
+    """Cheap test before the dense output is built: a sign change or a possible excursion.
+
+    With ``step_ends`` only a sign change counts.
+    """
+    if step_ends:
+        return sign_change(direction, g_lo, g_hi)
     if direction > 0:
         return g_lo < 0.0 and (g_hi >= 0.0 or (rate_lo > 0.0 and rate_hi < 0.0))
     return g_lo > 0.0 and (g_hi <= 0.0 or (rate_lo < 0.0 and rate_hi > 0.0))
@@ -114,20 +123,34 @@ def may_fire(direction, g_lo, g_hi, rate_lo, rate_hi):
 
 @njit(cache=True)
 def crossing_in_step(
-    chart, index, direction, hi, g_lo, g_hi, rate_lo, rate_hi, y_old, F, p, ytmp, gtmp, xtol
+    chart,
+    index,
+    direction,
+    hi,
+    g_lo,
+    g_hi,
+    rate_lo,
+    rate_hi,
+    y_old,
+    F,
+    p,
+    ytmp,
+    gtmp,
+    xtol,
+    step_ends,
 ):
     """Step fraction in [0, hi] where guard ``index`` first crosses zero in ``direction``.
 
     A sign change between the ends is located directly; an excursion (see
-    :func:`excursion`) through its extremum. Returns :data:`NO_CROSSING` when
-    the guard does not fire in the step.
+    :func:`excursion`) through its extremum, unless ``step_ends``. Returns
+    :data:`NO_CROSSING` when the guard does not fire in the step.
     """
     if sign_change(direction, g_lo, g_hi):
         _, theta = locate_on_dense(
             chart, index, GUARD_VALUE, 0.0, hi, g_lo, g_hi, y_old, F, p, ytmp, gtmp, xtol
         )
         return theta
-    if not excursion(direction, g_lo, g_hi, rate_lo, rate_hi):
+    if step_ends or not excursion(direction, g_lo, g_hi, rate_lo, rate_hi):
         return NO_CROSSING
     _, peak = locate_on_dense(
         chart, index, GUARD_RATE, 0.0, hi, rate_lo, rate_hi, y_old, F, p, ytmp, gtmp, xtol
@@ -142,9 +165,27 @@ def crossing_in_step(
 
 
 @njit(cache=True)
-def earliest_event(chart, active, directions, gbuf, h, y, y_new, f_new, K, p, F, ytmp, have_dense):
+def earliest_event(
+    method,
+    step_ends,
+    chart,
+    active,
+    directions,
+    gbuf,
+    h,
+    y,
+    y_new,
+    f_new,
+    K,
+    p,
+    F,
+    ytmp,
+    have_dense,
+):
     """Earliest active guard that fires in the accepted step from ``y`` to ``y_new``.
 
+    ``method`` is the integration method's code (its dense output is used),
+    ``step_ends`` the event rule (true: sign changes at step ends only).
     ``gbuf`` holds the guards and their rates at both ends of the step (rows
     ``G_OLD``, ``G_NEW``, ``RATE_OLD``, ``RATE_NEW``) and a scratch row
     ``G_TMP``. The dense output ``F`` is built only when a guard may fire
@@ -161,12 +202,14 @@ def earliest_event(chart, active, directions, gbuf, h, y, y_new, f_new, K, p, F,
         d = directions[gi]
         go, gn = gbuf[G_OLD, gi], gbuf[G_NEW, gi]
         ro, rn = gbuf[RATE_OLD, gi], gbuf[RATE_NEW, gi]
-        if not may_fire(d, go, gn, ro, rn):
+        if not may_fire(d, go, gn, ro, rn, step_ends):
             continue
         if not have_dense:
-            dense_coefficients(chart, h, y, y_new, f_new, K, p, F, ytmp)
+            method_dense_coefficients(method, chart, h, y, y_new, f_new, K, p, F, ytmp)
             have_dense = True
-        theta = crossing_in_step(chart, gi, d, 1.0, go, gn, ro, rn, y, F, p, ytmp, gtmp, xtol)
+        theta = crossing_in_step(
+            chart, gi, d, 1.0, go, gn, ro, rn, y, F, p, ytmp, gtmp, xtol, step_ends
+        )
         if theta < 0.0:
             continue
         dense_eval(theta, y, F, ytmp)

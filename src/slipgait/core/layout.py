@@ -6,7 +6,8 @@ slots so that every kernel reads them the same way.
 ``model`` (length :data:`N_MODEL`): the physical parameters and the energy.
 ``chart`` parameters (length :data:`N_CHART`): what a chart's right-hand side
 and guards need, including the angle of attack and the distance between feet.
-``tol`` (length :data:`N_TOL`): integrator tolerances and the time limit.
+``tol`` (length :data:`N_TOL`): integrator tolerances, the time limit, and the
+integration method and event rule as integer codes (``METHOD_*``, ``EVENTS_*``).
 ``step`` results (length :data:`N_OUT`): what a one-step map returns.
 """
 
@@ -33,7 +34,17 @@ T_RTOL = 0
 T_ATOL = 1
 T_MAX_CHART_TIME = 2  # [s]
 T_MAX_STEPS = 3  # integrator steps per chart
-N_TOL = 4
+T_METHOD = 4  # integration method: METHOD_DOP853 or METHOD_RK45
+T_EVENTS = 5  # event rule: EVENTS_DENSE or EVENTS_STEP_ENDS
+N_TOL = 6
+
+# integration methods (slot T_METHOD)
+METHOD_DOP853 = 0  # Dormand-Prince 8(5,3) with 7th-order dense output (the default)
+METHOD_RK45 = 1  # Dormand-Prince 5(4) with Shampine's 4th-order dense output (MATLAB's ode45)
+
+# event rules (slot T_EVENTS)
+EVENTS_DENSE = 0  # sign changes at step ends, and excursions seen in the guard's rate
+EVENTS_STEP_ENDS = 1  # sign changes at step ends only (ode45, solve_ivp)
 
 # one-step results
 OUT_R = 0  # [m]

@@ -1,10 +1,13 @@
-"""Adaptive DOP853 integration of one chart until its earliest active guard fires.
+"""Adaptive Runge-Kutta integration of one chart until its earliest active guard fires.
 
 The driver loop of the integrator. Its parts live in their own modules: one
-step and its error and step-size control in :mod:`slipgait.core.dop853` (the
-tableau in :mod:`slipgait.core.dop853_tableau`), the dense output in
-:mod:`slipgait.core.dense`, event location in :mod:`slipgait.core.events` and
-the root finder in :mod:`slipgait.core.roots`. The integrator dispatches on an
+DOP853 step and its error and step-size control in :mod:`slipgait.core.dop853`
+(the tableau in :mod:`slipgait.core.dop853_tableau`), its dense output in
+:mod:`slipgait.core.dense`, the same for RK45 (Dormand-Prince 5(4), MATLAB's
+ode45) in :mod:`slipgait.core.rk45`, the dispatch on the method code of
+``tol[T_METHOD]`` in :mod:`slipgait.core.methods`, event location (with the
+event rule of ``tol[T_EVENTS]``) in :mod:`slipgait.core.events` and the root
+finder in :mod:`slipgait.core.roots`. The integrator dispatches on an
 integer chart id (:mod:`slipgait.core.charts`): numba caches such kernels,
 unlike kernels taking functions as arguments.
 
@@ -23,19 +26,26 @@ import numpy as np
 from numba import njit
 
 from .charts import MAX_GUARDS, chart_directions, chart_guard_rates, chart_guards, chart_rhs
-from .dense import N_DENSE, dense_coefficients, dense_eval, store_segment
-from .dop853 import (
-    N_STAGES_EXTENDED,
-    N_STATE,
-    acceptance_factor,
-    error_norm,
-    initial_step,
-    rejection_factor,
-    rk_step,
-    step_floor,
-)
+from .dense import N_DENSE, dense_eval, store_segment
+from .dop853 import N_STAGES_EXTENDED, N_STATE, step_floor
 from .events import G_NEW, G_OLD, N_GUARD_ROWS, RATE_NEW, RATE_OLD, earliest_event
-from .layout import T_ATOL, T_MAX_CHART_TIME, T_MAX_STEPS, T_RTOL
+from .layout import (
+    EVENTS_STEP_ENDS,
+    T_ATOL,
+    T_EVENTS,
+    T_MAX_CHART_TIME,
+    T_MAX_STEPS,
+    T_METHOD,
+    T_RTOL,
+)
+from .methods import (
+    method_acceptance_factor,
+    method_dense_coefficients,
+    method_error_norm,
+    method_initial_step,
+    method_rejection_factor,
+    method_step,
+)
 
 EVENT = 0
 TIME_LIMIT = 1
@@ -129,7 +139,8 @@ def integrate_chart(chart, u0, p, active, tol, out_u, samples, sample_dt, segmen
         Which guards may fire. A guard fires only on a sign change in its
         direction; one that starts at zero or past zero does not fire at the start.
     tol : ndarray
-        Tolerances (rtol, atol, time limit [s], step limit).
+        Tolerances (rtol, atol, time limit [s], step limit, method code, event
+        rule code; slots ``T_*`` of :mod:`slipgait.core.layout`).
     out_u : ndarray (N_STATE,)
         State at the end (the event, or the time limit; the last state on failure).
     samples : ndarray (n, SAMPLE_COLUMNS)
@@ -192,6 +203,8 @@ def step_loop(
     """The step loop of :func:`integrate_chart` from ``work[W_Y]`` (with ``K[0] = f(y)``)."""
     rtol, atol, t_max = tol[T_RTOL], tol[T_ATOL], tol[T_MAX_CHART_TIME]
     max_steps = int(tol[T_MAX_STEPS])
+    method = int(tol[T_METHOD])
+    step_ends = int(tol[T_EVENTS]) == EVENTS_STEP_ENDS
     directions = chart_directions(chart)
     y, y_new, f_new = work[W_Y], work[W_Y_NEW], work[W_F_NEW]
     ytmp, scale = work[W_TMP], work[W_SCALE]
@@ -199,7 +212,7 @@ def step_loop(
     sampling = samples.shape[0] > 0 and sample_dt > 0.0
     n_seg = 0
     t = 0.0
-    h = initial_step(chart, t_max, y, K[0], p, rtol, atol, scale, f_new)
+    h = method_initial_step(method, chart, t_max, y, K[0], p, rtol, atol, scale, f_new)
     rejected = False
     n_steps = 0
     n_rejected = 0
@@ -214,10 +227,10 @@ def step_loop(
             return finish(STEP_UNDERFLOW, t, y, out_u, n_samples, n_seg)
         if t + h > t_max:
             h = t_max - t
-        rk_step(chart, h, y, p, K, y_new, f_new, ytmp)
-        err = error_norm(h, y, y_new, K, rtol, atol, scale)
+        method_step(method, chart, h, y, p, K, y_new, f_new, ytmp)
+        err = method_error_norm(method, h, y, y_new, K, rtol, atol, scale)
         if not (err < 1.0):  # NaN counts as a rejection
-            h *= rejection_factor(err)
+            h *= method_rejection_factor(method, err)
             rejected = True
             n_rejected += 1
             continue
@@ -225,10 +238,24 @@ def step_loop(
         chart_guards(chart, y_new, p, gbuf[G_NEW])
         chart_guard_rates(chart, y_new, f_new, p, gbuf[RATE_NEW])
         best, theta, dense = earliest_event(
-            chart, active, directions, gbuf, h, y, y_new, f_new, K, p, F, ytmp, False
+            method,
+            step_ends,
+            chart,
+            active,
+            directions,
+            gbuf,
+            h,
+            y,
+            y_new,
+            f_new,
+            K,
+            p,
+            F,
+            ytmp,
+            False,
         )
         if (segments.shape[0] > 0 or sampling) and not dense:
-            dense_coefficients(chart, h, y, y_new, f_new, K, p, F, ytmp)
+            method_dense_coefficients(method, chart, h, y, y_new, f_new, K, p, F, ytmp)
         if segments.shape[0] > 0:
             if n_seg >= segments.shape[0]:
                 return finish(TOO_MANY_STEPS, t, y, out_u, n_samples, n_seg)
@@ -248,5 +275,5 @@ def step_loop(
         t = t + h
         if t >= t_max:
             return finish(TIME_LIMIT, t, y, out_u, n_samples, n_seg)
-        h *= acceptance_factor(err, rejected)
+        h *= method_acceptance_factor(method, err, rejected)
         rejected = False

@@ -13,7 +13,17 @@ from . import single_stance
 from .dense import N_DENSE, SEGMENT_SIZE, SEGMENT_Y_OLD, dense_eval, load_segment
 from .dop853 import N_STATE
 from .events import crossing_in_step, fraction_tolerance
-from .layout import N_CHART, N_OUT, N_SAMPLE, OUT_R, OUT_VY, P_REST_LENGTH, P_SIN_ALPHA
+from .layout import (
+    EVENTS_STEP_ENDS,
+    N_CHART,
+    N_OUT,
+    N_SAMPLE,
+    OUT_R,
+    OUT_VY,
+    P_REST_LENGTH,
+    P_SIN_ALPHA,
+    T_EVENTS,
+)
 from .one_step import (
     double_support_after_touchdown,
     double_support_map,
@@ -92,11 +102,12 @@ def first_stance_segments(u, p, tol, segments, u_end):
 
 
 @njit(cache=True)
-def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td):
+def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td, step_ends):
     """First downward crossing of the touchdown height, ahead of the body, in recorded steps.
 
-    The same test and root finder as the integrator's event location, applied to
-    the stored dense output; returns (found, time of touchdown [s]).
+    The same test, event rule (``step_ends``: sign changes at step ends only) and
+    root finder as the integrator's event location, applied to the stored dense
+    output; returns (found, time of touchdown [s]).
     """
     height = p[P_REST_LENGTH] * p[P_SIN_ALPHA]
     y_old = np.empty(N_STATE)
@@ -139,6 +150,7 @@ def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td):
             ytmp,
             gtmp,
             xtol,
+            step_ends,
         )
         if frac < 0.0:
             continue
@@ -174,6 +186,7 @@ def sweep_double_support(r, vy, alphas, model, tol, out, outcome):
         if first == SUCCESS:
             no_touchdown, t_end, n_seg = first_stance_segments(u, p, tol, segments, u_end)
         fallback = n_seg >= MAX_SEGMENTS
+        step_ends = int(tol[T_EVENTS]) == EVENTS_STEP_ENDS
         for i in range(n_alpha):
             if first != SUCCESS:
                 outcome[i, j] = fail(out[i, j], first, GAIT_NONE)
@@ -184,7 +197,7 @@ def sweep_double_support(r, vy, alphas, model, tol, out, outcome):
                 )
                 continue
             chart_parameters(model, alphas[i], p)
-            found, t_td = find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td)
+            found, t_td = find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td, step_ends)
             if not found:
                 outcome[i, j] = fail(out[i, j], no_touchdown, GAIT_NONE)
                 continue

@@ -105,7 +105,7 @@ def test_config_schema_states_the_same_ranges():
 
     import yaml
 
-    from slipgait.params import PARAM_RANGES, TOLERANCE_RANGES
+    from slipgait.params import PARAM_RANGES, TOLERANCE_CHOICES, TOLERANCE_RANGES
 
     schema = yaml.safe_load(
         (Path(__file__).parents[1] / "workflow" / "schemas" / "config.schema.yaml").read_text()
@@ -114,3 +114,6 @@ def test_config_schema_states_the_same_ranges():
         props = schema["properties"][section]["properties"]
         for name, (lo, hi) in ranges.items():
             assert (props[name]["minimum"], props[name]["maximum"]) == (lo, hi), name
+    tolerances = schema["properties"]["tolerances"]["properties"]
+    for name, choices in TOLERANCE_CHOICES.items():
+        assert tuple(tolerances[name]["enum"]) == choices, name

@@ -74,6 +74,18 @@ properties:
         type: integer
         minimum: 10
         maximum: 10000000
+      method:
+        description: >
+          Integrator (slipgait.params.TOLERANCE_CHOICES): dop853 (default) or rk45, the
+          Dormand-Prince 5(4) pair of the paper's ode45.
+        type: string
+        enum: [dop853, rk45]
+      events:
+        description: >
+          Event rule: dense (default; guard excursions inside a step are found on the dense
+          output) or step_ends (sign changes between step ends only, as ode45 does).
+        type: string
+        enum: [dense, step_ends]
   mesh:
     type: object
     additionalProperties: false
@@ -147,6 +159,66 @@ properties:
       scan_branches: {type: integer, minimum: 1, description: Branches scanned per step.}
       beam_width: {type: integer, minimum: 1, description: Beam width of the constructed example.}
       field_vertices: {type: integer, minimum: 12, description: Vertices of the figure background.}
+  atlas:
+    description: >-
+      The atlas of self-stable gaits (slipgait.analyses.atlas; config/atlas.yaml): fixed
+      points of R, W and GR over (alpha, k) at one energy and over (alpha, E) at one leg
+      stiffness. Optional; without it the workflow builds no atlas.
+    type: object
+    additionalProperties: false
+    required: [alpha, k_plane, energy_plane]
+    $defs:
+      grid:
+        type: object
+        additionalProperties: false
+        required: [min, max, count]
+        properties:
+          min: {type: number, exclusiveMinimum: 0}
+          max: {type: number, exclusiveMinimum: 0}
+          count: {type: integer, minimum: 1}
+    properties:
+      alpha:
+        description: Angles of attack of every row, numpy.linspace(min, max, count) [degree].
+        allOf: [{$ref: "#/properties/atlas/$defs/grid"}]
+        properties:
+          min: {maximum: 90}
+          max: {maximum: 90}
+      k_plane:
+        description: The (alpha, k) plane at one energy.
+        type: object
+        additionalProperties: false
+        required: [energy, k]
+        properties:
+          energy:
+            description: Energy of the plane [J].
+            type: number
+            exclusiveMinimum: 0
+          k:
+            description: Leg stiffnesses, numpy.linspace(min, max, count) [N m-1].
+            $ref: "#/properties/atlas/$defs/grid"
+      energy_plane:
+        description: The (alpha, E) plane at one leg stiffness.
+        type: object
+        additionalProperties: false
+        required: [k, energy]
+        properties:
+          k:
+            description: Leg stiffness of the plane [N m-1].
+            type: number
+            exclusiveMinimum: 0
+          energy:
+            description: Energies, numpy.linspace(min, max, count) [J].
+            $ref: "#/properties/atlas/$defs/grid"
+      n_grid:
+        description: Points of the diameter vy = 0 scanned for fixed points at every angle.
+        type: integer
+        minimum: 3
+        default: 401
+      threads:
+        description: Threads of the atlas job.
+        type: integer
+        minimum: 1
+        default: 2
   results_dir:
     description: Folder of all results, relative to the working directory.
     type: string

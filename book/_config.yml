@@ -73,6 +73,7 @@ sphinx:
     - sphinx.ext.napoleon
   local_extensions:
     plain_docstrings: _ext  # book/_ext/plain_docstrings.py: |x| in docstrings is |x|
+    api_reference: _ext  # book/_ext/api_reference.py: the api-modules directive of api.md
   config:
     # Jupyter Book's default extensions without sphinx_thebe, which writes the CDN address
     # of thebe (unpkg.com) into every page, plus the ones this book uses. This list
@@ -91,6 +92,7 @@ sphinx:
       - sphinx.ext.autosummary
       - sphinx.ext.napoleon
       - plain_docstrings
+      - api_reference
     # MathJax 3 from npm (book/package.json). build.py links the package's es5/ folder
     # into <staged source>/_mathjax_extra/_static/mathjax/, html_extra_path copies it into
     # the HTML root, and Sphinx prefixes mathjax_path with _static/, so every page loads

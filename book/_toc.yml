@@ -22,6 +22,7 @@ parts:
       - file: notebooks/fixed_points
       - file: notebooks/planner
       - file: notebooks/energy_study
+      - file: notebooks/atlas
   - caption: Software
     chapters:
       - file: notebooks/performance

@@ -1,7 +1,7 @@
-"""``python -m slipgait``: the command line interface."""
+"""``python -m slipgait``: the command line interface (:func:`slipgait.cli.main`)."""
 
 import sys
 
-from .cli import main
+from slipgait.cli import main
 
 sys.exit(main())

@@ -183,6 +183,26 @@ def test_docstring_bars_are_escaped_outside_literals() -> None:
     assert ext.escape_bars(":math:`|x|` or a \\| b") == ":math:`|x|` or a \\| b"
 
 
+def _api_reference() -> ModuleType:
+    spec = importlib.util.spec_from_file_location(
+        "slipgait_book_api_reference", BOOK_DIR / "_ext" / "api_reference.py"
+    )
+    ext = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ext)
+    return ext
+
+
+def test_api_modules_walks_packages_without_private_or_excluded_modules() -> None:
+    ext = _api_reference()
+    names = ext.module_names("slipgait", exclude=("slipgait.core", "slipgait.analyses"))
+    assert names[0] == "slipgait" and "slipgait.params" in names and "slipgait.cli.main" in names
+    assert not any(n.startswith(("slipgait.core", "slipgait.analyses")) for n in names)
+    assert "slipgait.__main__" not in names
+    assert ext.module_names("slipgait.params") == ["slipgait.params"]
+    members = ext.documented_members(importlib.import_module("slipgait"))
+    assert "Params" in members and "GAITS" not in members  # constants are not identities
+
+
 @pytest.mark.parametrize(
     "broken",
     [
@@ -293,6 +313,10 @@ def test_my_pages_have_their_content(book_html: Path) -> None:
     api = (book_html / "api.html").read_text(encoding="utf-8")
     for name in ("Params", "Tolerances", "step", "sweep", "iterate", "trajectory", "StepResult"):
         assert f'id="slipgait.{name}"' in api, f"api page lacks slipgait.{name}"
+    # generated from the code: a section per module of every layer above the kernels
+    for package in ("slipgait.analyses", "slipgait.data", "slipgait.plots", "slipgait.cli"):
+        for name in _api_reference().module_names(package):
+            assert f'id="module-{name}"' in api, f"api page lacks module {name}"
     cli = (book_html / "cli.html").read_text(encoding="utf-8")
     assert "$ slipgait step --help" in cli and "usage: slipgait" in cli
     reproduce = (book_html / "reproduce.html").read_text(encoding="utf-8")

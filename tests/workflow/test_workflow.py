@@ -27,9 +27,10 @@ import pytest
 import yaml
 
 from slipgait import OUTCOME_NAMES
-from slipgait.data.datasets import alpha_grid, params_from_attrs, tolerances_from_attrs
+from slipgait.data.datasets import alpha_grid
 from slipgait.data.io import open_dataset
 from slipgait.data.paths import REGION_FIGURES
+from slipgait.data.provenance import params_from_attrs, tolerances_from_attrs
 
 REPO = Path(__file__).resolve().parents[2]
 TEST_CONFIG = REPO / "config" / "test.yaml"

@@ -1,11 +1,18 @@
 # Last stage: the Jupyter Book (book/build.py), built offline with warnings as errors from
 # the notebooks, which read every other stage's outputs. The HTML lands in
-# book/_build/html/ of the working directory.
+# book/_build/html/ of the working directory. The package's modules are sources too: the API
+# page is generated from their docstrings.
 
 REPO_DIR = Path(workflow.basedir).resolve().parent
 BOOK_SOURCES = sorted(
     str(p)
-    for pattern in ("notebooks/*.md", "book/*.md", "book/*.yml", "book/_ext/*.py")
+    for pattern in (
+        "notebooks/*.md",
+        "book/*.md",
+        "book/*.yml",
+        "book/_ext/*.py",
+        "src/slipgait/**/*.py",
+    )
     for p in REPO_DIR.glob(pattern)
 )
 
@@ -17,7 +24,7 @@ rule book:
     output:
         "book/_build/html/index.html",
     log:
-        f"{RESULTS}/logs/book.log",
+        results_path(log_name("book")),
     params:
         # the results folder and the build root (book/ of the working directory)
         results=lambda wildcards: RESULTS,

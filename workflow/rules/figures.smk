@@ -3,12 +3,12 @@
 
 rule region_figures:
     input:
-        regions=f"{RESULTS}/E{{energy}}/regions.nc",
-        mesh=f"{RESULTS}/E{{energy}}/mesh.nc",
+        regions=energy_path(REGIONS),
+        mesh=energy_path(MESH),
     output:
-        expand(f"{RESULTS}/E{{{{energy}}}}/figures/{{name}}", name=REGION_FIGURES),
+        [energy_path(figure_name(name)) for name in REGION_FIGURES],
     log:
-        f"{RESULTS}/E{{energy}}/logs/region_figures.log",
+        energy_log("region_figures"),
     params:
         model=model_params,
     threads: 1

@@ -3,11 +3,15 @@
 import logging
 from pathlib import Path
 
-from _wflog import run
+import matplotlib
 
-from slipgait import Params
-from slipgait.data.io import open_dataset
-from slipgait.plots.regions import plot_regions
+matplotlib.use("Agg")  # no display in a workflow job; the library never picks a backend
+
+from _wflog import run  # noqa: E402
+
+from slipgait import Params  # noqa: E402
+from slipgait.data.io import open_dataset  # noqa: E402
+from slipgait.plots.regions import plot_regions  # noqa: E402
 
 LOG = logging.getLogger("slipgait.workflow")
 

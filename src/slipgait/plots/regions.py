@@ -6,48 +6,64 @@ velocity vy [m/s], with the energy-disk boundary (an ellipse in these coordinate
 r = r0 beyond which a stance is impossible, and the quantity on the mesh triangles (flat
 colour per triangle: the mean of its three vertex values; triangles whose mean is "empty" are
 left white, as the paper leaves E_0 white).
+
+Each ``*_figure`` function draws one figure and returns it (into given axes, or a new
+figure); each ``plot_*`` function draws it and writes it to a PNG with
+:func:`slipgait.data.io.save_figure`. Colours, colour maps and labels come from
+:mod:`slipgait.plots.style`; no matplotlib backend is selected here.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+from matplotlib.axes import Axes
+from matplotlib.colors import BoundaryNorm
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from matplotlib.tri import Triangulation
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-from matplotlib.colors import BoundaryNorm  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
-from matplotlib.tri import Triangulation  # noqa: E402
-
-from slipgait.data.io import save_figure  # noqa: E402
-from slipgait.data.paths import REGION_FIGURES  # noqa: E402
-
-if TYPE_CHECKING:
-    from matplotlib.axes import Axes
-
-    from slipgait import Params
+from slipgait.analyses.terms import VIABILITY_THRESHOLD
+from slipgait.data.io import save_figure
+from slipgait.data.paths import REGION_FIGURES
+from slipgait.params import Params
+from slipgait.plots.style import (
+    ANGLE_CMAP,
+    LINE_COLORS,
+    SEQUENTIAL_CMAP,
+    STABLE_SET_TEX,
+    VIABILITY_CMAP,
+    gait_title,
+    label,
+    pair_title,
+)
+from slipgait.vocabulary import Gait, GaitPair
 
 __all__ = [
     "PANEL_GAITS",
+    "finite_stability_figure",
+    "one_step_to_stable_figure",
     "plot_finite_stability",
     "plot_one_step_to_stable",
     "plot_regions",
     "plot_transitions",
     "plot_viability",
+    "transitions_figure",
+    "viability_figure",
 ]
 
 #: Panel order of the gait figures (the paper's order: R, GR, W).
-PANEL_GAITS = ("R", "GR", "W")
+PANEL_GAITS: tuple[str, ...] = tuple(g.name for g in (Gait.R, Gait.GR, Gait.W))
 
-_GAIT_TITLES = {"R": "running R", "W": "walking W", "GR": "grounded running GR"}
 _VIABILITY_MAX = 10.0  # colour range of Fig. DARegion [degree]
-_V_LEVEL = 2.0  # V(2 degree) contours [degree]
+_V_LEVEL = VIABILITY_THRESHOLD  # V(2 degree) contours [degree]
+_V_TEX = f"{VIABILITY_THRESHOLD:g}°"  # "2°" in labels
+_DPI = 130  # resolution of the PNGs [dots per inch]
 
 
 def _triangulation(mesh: xr.Dataset) -> Triangulation:
@@ -67,16 +83,16 @@ def _frame(ax: Axes, params: Params, show_vy0: bool = False) -> None:
     t = np.linspace(0.0, 2.0 * np.pi, 721)
     r_hat, vy_hat = params.L * np.cos(t), params.L * np.sin(t)
     r, vy = params.from_hat(r_hat, vy_hat)
-    ax.plot(r, vy, color="0.2", lw=1.0)
-    ax.axvline(params.r0, color="0.4", lw=0.8, ls=":")
+    ax.plot(r, vy, color=LINE_COLORS["disk"], lw=1.0)
+    ax.axvline(params.r0, color=LINE_COLORS["r0"], lw=0.8, ls=":")
     if show_vy0:
-        ax.axhline(0.0, color="k", lw=1.0, ls="--")
+        ax.axhline(0.0, color=LINE_COLORS["vy0"], lw=1.0, ls="--")
     pad_r = 0.04 * (np.max(r) - np.min(r))
     pad_v = 0.04 * (np.max(vy) - np.min(vy))
     ax.set_xlim(np.min(r) - pad_r, np.max(r) + pad_r)
     ax.set_ylim(np.min(vy) - pad_v, np.max(vy) + pad_v)
-    ax.set_xlabel("leg length r [m]")
-    ax.set_ylabel("vertical velocity $v_y$ [m/s]")
+    ax.set_xlabel(label("r"))
+    ax.set_ylabel(label("vy"))
 
 
 def _field(regions: xr.Dataset, name: str, gait: str) -> np.ndarray:
@@ -94,66 +110,20 @@ def _cap_contour(ax: Axes, tri: Triangulation, steps: np.ndarray, cap: int, **kw
         ax.tricontour(tri, steps.astype(np.float64), levels=[cap - 0.5], **kw)
 
 
-def _gait_axes(n: int = 3) -> tuple[plt.Figure, np.ndarray]:
-    fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 4.9), sharey=True, constrained_layout=True)
-    return fig, np.atleast_1d(axes)
+def _gait_axes(axes: Sequence[Axes] | None, n: int = 3) -> tuple[Figure, np.ndarray]:
+    """The figure and the ``n`` panels to draw into: the given axes, or a new row of them."""
+    if axes is not None:
+        flat = np.asarray(axes, dtype=object).ravel()
+        if flat.size != n:
+            raise ValueError(f"need {n} axes, got {flat.size}")
+        return flat[0].figure, flat
+    fig, new = plt.subplots(1, n, figsize=(5.2 * n, 4.9), sharey=True, constrained_layout=True)
+    return fig, np.atleast_1d(new)
 
 
-def plot_finite_stability(
-    regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: Path
-) -> Path:
-    """Fig. NMSRegion: best number of constant-angle steps per point, one panel per gait.
-
-    Parameters
-    ----------
-    regions : xarray.Dataset
-        Output of :func:`slipgait.analyses.regions.compute_regions`.
-    mesh : xarray.Dataset
-        Its mesh.
-    params : slipgait.Params
-        Model parameters (disk boundary).
-    path : Path
-        PNG file to write.
-
-    Returns
-    -------
-    Path
-        ``path``.
-    """
-    tri = _triangulation(mesh)
-    cap = int(regions.attrs.get("max_steps", int(regions["steps"].max())))
-    cmap = plt.get_cmap("viridis", cap)
-    norm = BoundaryNorm(np.arange(0.5, cap + 1.0), cmap.N)
-    fig, axes = _gait_axes()
-    im = None
-    for ax, gait in zip(axes, PANEL_GAITS, strict=True):
-        steps = _field(regions, "steps", gait)
-        face = _triangle_mean(tri, steps)
-        tri.set_mask(face < 0.5)
-        im = ax.tripcolor(tri, facecolors=face, cmap=cmap, norm=norm, shading="flat")
-        tri.set_mask(None)
-        _cap_contour(ax, tri, steps, cap, colors="red", linewidths=1.0)
-        _frame(ax, params)
-        reached = steps >= 1
-        mean = float(steps[reached].mean()) if reached.any() else float("nan")
-        ax.set_title(f"{_GAIT_TITLES[gait]}: mean {mean:.1f} steps, {np.sum(steps >= cap)} at cap")
-    cb = fig.colorbar(im, ax=list(axes), shrink=0.9, ticks=_ticks(cap))
-    cb.set_label(f"steps under a constant angle before failing [1] (cap {cap})")
-    axes[-1].legend(
-        handles=[
-            Line2D(
-                [], [], color="red", lw=1.0, label=f"{cap} steps (cap, stand-in for $E_\\infty$)"
-            ),
-            Patch(facecolor="white", edgecolor="0.5", label="$E_0$: no angle succeeds"),
-        ],
-        loc="lower left",
-        fontsize=8,
-    )
-    fig.suptitle(
-        f"Finite stability $E_n$, best over {int(regions.attrs.get('n_alpha', 0))} angles "
-        f"(E = {params.energy:g} J)"
-    )
-    return _save(fig, path)
+def _alpha_range(regions: xr.Dataset) -> tuple[float, float]:
+    """The colour range of angle panels: the regions' angle grid [degree]."""
+    return float(regions.attrs.get("alpha_min", 55.0)), float(regions.attrs.get("alpha_max", 90.0))
 
 
 def _ticks(cap: int) -> list[int]:
@@ -164,7 +134,76 @@ def _ticks(cap: int) -> list[int]:
     return ticks
 
 
-def plot_viability(regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: Path) -> Path:
+def _boundary_line(lw: float = 1.0) -> Line2D:
+    return Line2D([], [], color=LINE_COLORS["boundary"], lw=lw, label=f"$V({_V_TEX})$ boundary")
+
+
+def finite_stability_figure(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, axes: Sequence[Axes] | None = None
+) -> Figure:
+    """Fig. NMSRegion: best number of constant-angle steps per point, one panel per gait.
+
+    Parameters
+    ----------
+    regions : xarray.Dataset
+        Output of :func:`slipgait.analyses.regions.compute_regions`.
+    mesh : xarray.Dataset
+        Its mesh.
+    params : slipgait.Params
+        Model parameters (disk boundary).
+    axes : sequence of matplotlib.axes.Axes, optional
+        Three panels to draw into (order :data:`PANEL_GAITS`); a new figure by default.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure of the panels.
+    """
+    tri = _triangulation(mesh)
+    cap = int(regions.attrs.get("max_steps", int(regions["steps"].max())))
+    cmap = plt.get_cmap(SEQUENTIAL_CMAP, cap)
+    norm = BoundaryNorm(np.arange(0.5, cap + 1.0), cmap.N)
+    fig, axes = _gait_axes(axes)
+    im = None
+    for ax, gait in zip(axes, PANEL_GAITS, strict=True):
+        steps = _field(regions, "steps", gait)
+        face = _triangle_mean(tri, steps)
+        tri.set_mask(face < 0.5)
+        im = ax.tripcolor(tri, facecolors=face, cmap=cmap, norm=norm, shading="flat")
+        tri.set_mask(None)
+        _cap_contour(ax, tri, steps, cap, colors=LINE_COLORS["cap"], linewidths=1.0)
+        _frame(ax, params)
+        reached = steps >= 1
+        mean = float(steps[reached].mean()) if reached.any() else float("nan")
+        n_cap = int(np.sum(steps >= cap))
+        ax.set_title(f"{gait_title(gait)}: mean {mean:.1f} steps, {n_cap} at cap")
+    cb = fig.colorbar(im, ax=list(axes), shrink=0.9, ticks=_ticks(cap))
+    cb.set_label(f"{label('steps')} (cap {cap})")
+    cap_line = Line2D(
+        [],
+        [],
+        color=LINE_COLORS["cap"],
+        lw=1.0,
+        label=f"{cap} steps (cap, stand-in for $E_\\infty$)",
+    )
+    axes[-1].legend(
+        handles=[
+            cap_line,
+            Patch(facecolor="white", edgecolor="0.5", label="$E_0$: no angle succeeds"),
+        ],
+        loc="lower left",
+        fontsize=8,
+    )
+    fig.suptitle(
+        f"Finite stability $E_n$, best over {int(regions.attrs.get('n_alpha', 0))} angles "
+        f"(E = {params.energy:g} J)"
+    )
+    return fig
+
+
+def viability_figure(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, axes: Sequence[Axes] | None = None
+) -> Figure:
     """Fig. DARegion: width of the longest viable angle window, one panel per gait.
 
     Parameters
@@ -175,42 +214,38 @@ def plot_viability(regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: 
         Its mesh.
     params : slipgait.Params
         Model parameters.
-    path : Path
-        PNG file to write.
+    axes : sequence of matplotlib.axes.Axes, optional
+        Three panels to draw into (order :data:`PANEL_GAITS`); a new figure by default.
 
     Returns
     -------
-    Path
-        ``path``.
+    matplotlib.figure.Figure
+        The figure of the panels.
     """
     tri = _triangulation(mesh)
-    fig, axes = _gait_axes()
+    fig, axes = _gait_axes(axes)
     im = None
     for ax, gait in zip(axes, PANEL_GAITS, strict=True):
         width = _field(regions, "viability", gait)
         face = _triangle_mean(tri, width)
         tri.set_mask(~np.isfinite(face))
         im = ax.tripcolor(
-            tri, facecolors=np.nan_to_num(face), cmap="plasma", vmin=0.0, vmax=_VIABILITY_MAX
+            tri, facecolors=np.nan_to_num(face), cmap=VIABILITY_CMAP, vmin=0.0, vmax=_VIABILITY_MAX
         )
         tri.set_mask(None)
-        _v2_contour(ax, tri, width, colors="k", linewidths=1.0)
+        _v2_contour(ax, tri, width, colors=LINE_COLORS["boundary"], linewidths=1.0)
         _frame(ax, params)
-        ax.set_title(f"{_GAIT_TITLES[gait]}: widest window {np.nanmax(width, initial=0):.1f}°")
+        ax.set_title(f"{gait_title(gait)}: widest window {np.nanmax(width, initial=0):.1f}°")
     cb = fig.colorbar(im, ax=list(axes), shrink=0.9, extend="max")
-    cb.set_label("viable angle window $\\Delta\\alpha$ [degree]")
-    axes[-1].legend(
-        handles=[Line2D([], [], color="k", lw=1.0, label="$V(2°)$ boundary")],
-        loc="lower left",
-        fontsize=8,
-    )
+    cb.set_label(label("viability"))
+    axes[-1].legend(handles=[_boundary_line()], loc="lower left", fontsize=8)
     fig.suptitle(f"Viability $V(\\Delta\\alpha)$ (E = {params.energy:g} J)")
-    return _save(fig, path)
+    return fig
 
 
-def plot_one_step_to_stable(
-    regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: Path
-) -> Path:
+def one_step_to_stable_figure(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, axes: Sequence[Axes] | None = None
+) -> Figure:
     """Fig. OneStepRegion: angle mapping a point into |vy| < 1e-3 m/s in one step.
 
     Parameters
@@ -221,44 +256,95 @@ def plot_one_step_to_stable(
         Its mesh.
     params : slipgait.Params
         Model parameters.
-    path : Path
-        PNG file to write.
+    axes : sequence of matplotlib.axes.Axes, optional
+        Three panels to draw into (order :data:`PANEL_GAITS`); a new figure by default.
 
     Returns
     -------
-    Path
-        ``path``.
+    matplotlib.figure.Figure
+        The figure of the panels.
     """
     tri = _triangulation(mesh)
-    lo = float(regions.attrs.get("alpha_min", 55.0))
-    hi = float(regions.attrs.get("alpha_max", 90.0))
-    fig, axes = _gait_axes()
+    lo, hi = _alpha_range(regions)
+    fig, axes = _gait_axes(axes)
     im = None
     for ax, gait in zip(axes, PANEL_GAITS, strict=True):
         alpha = _field(regions, "alpha_to_stable", gait)
         face = _triangle_mean(tri, alpha)
         tri.set_mask(~np.isfinite(face))
-        im = ax.tripcolor(tri, facecolors=np.nan_to_num(face), cmap="turbo", vmin=lo, vmax=hi)
+        im = ax.tripcolor(tri, facecolors=np.nan_to_num(face), cmap=ANGLE_CMAP, vmin=lo, vmax=hi)
         tri.set_mask(None)
-        _v2_contour(ax, tri, _field(regions, "viability", gait), colors="k", linewidths=1.0)
+        viability = _field(regions, "viability", gait)
+        _v2_contour(ax, tri, viability, colors=LINE_COLORS["boundary"], linewidths=1.0)
         _frame(ax, params, show_vy0=True)
-        frac = float(np.mean(np.isfinite(alpha)))
-        ax.set_title(f"{_GAIT_TITLES[gait]}: {100 * frac:.0f}% of vertices")
+        frac = float(np.mean(np.isfinite(alpha)))  # share of mesh vertices, as the title says
+        ax.set_title(f"{gait_title(gait)}: {100 * frac:.0f}% of vertices")
     cb = fig.colorbar(im, ax=list(axes), shrink=0.9)
-    cb.set_label("angle of attack of the step into $|v_y| < 10^{-3}$ m/s [degree]")
-    axes[-1].legend(
+    cb.set_label(label("alpha_to_stable"))
+    vy0 = Line2D([], [], color=LINE_COLORS["vy0"], lw=1.0, ls="--", label="$v_y = 0$")
+    axes[-1].legend(handles=[_boundary_line(), vy0], loc="lower left", fontsize=8)
+    fig.suptitle(f"One step to the stable set ${STABLE_SET_TEX}$ m/s (E = {params.energy:g} J)")
+    return fig
+
+
+def _transition_panel(
+    ax: Axes, tri: Triangulation, regions: xr.Dataset, pair: GaitPair, lo: float, hi: float
+):
+    """One panel of Fig. TransRegion; returns the coloured triangles (for the colour bar)."""
+    start, target = pair.start.name, pair.target.name
+    v_start = np.nan_to_num(_field(regions, "viability", start), nan=-1.0)
+    if v_start.max() >= _V_LEVEL:
+        ax.tricontourf(tri, v_start, levels=[_V_LEVEL, np.inf], colors=[LINE_COLORS["start_gait"]])
+    v_target = _field(regions, "viability", target)
+    _v2_contour(ax, tri, v_target, colors=LINE_COLORS["boundary"], linewidths=1.2)
+    steps_start = _field(regions, "steps", start)
+    if steps_start.max() >= 1 and steps_start.min() < 1:
+        ax.tricontour(
+            tri,
+            steps_start,
+            levels=[0.5],
+            colors=LINE_COLORS["start_region"],
+            linewidths=0.9,
+            linestyles="--",
+        )
+    alpha = np.asarray(regions["transition_alpha"].sel(pair=pair.label).values, dtype=np.float64)
+    corner = alpha[tri.triangles]
+    n_finite = np.isfinite(corner).sum(axis=1)
+    face = np.where(n_finite > 0, np.nansum(corner, axis=1) / np.maximum(n_finite, 1), lo)
+    tri.set_mask(n_finite < 2)
+    sc = ax.tripcolor(tri, facecolors=face, cmap=ANGLE_CMAP, vmin=lo, vmax=hi)
+    tri.set_mask(None)
+    ax.set_title(f"{pair_title(pair)}: {int(np.isfinite(alpha).sum())} start points")
+    ax.legend(
         handles=[
-            Line2D([], [], color="k", lw=1.0, label="$V(2°)$ boundary"),
-            Line2D([], [], color="k", lw=1.0, ls="--", label="$v_y = 0$"),
+            Patch(
+                facecolor=LINE_COLORS["start_gait"], label=f"$V^{{{start}}}({_V_TEX})$ (start gait)"
+            ),
+            Line2D(
+                [],
+                [],
+                color=LINE_COLORS["start_region"],
+                lw=0.9,
+                ls="--",
+                label=f"$E_n^{{{start}}}$, n ≥ 1 (start region)",
+            ),
+            Line2D(
+                [],
+                [],
+                color=LINE_COLORS["boundary"],
+                lw=1.2,
+                label=f"$V^{{{target}}}({_V_TEX})$ (target gait)",
+            ),
         ],
         loc="lower left",
         fontsize=8,
     )
-    fig.suptitle(f"One step to the stable set $|v_y| < 10^{{-3}}$ m/s (E = {params.energy:g} J)")
-    return _save(fig, path)
+    return sc
 
 
-def plot_transitions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: Path) -> Path:
+def transitions_figure(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, axes: Sequence[Axes] | None = None
+) -> Figure:
     """Fig. TransRegion: start points of a transition step into V(2°) of the target gait.
 
     One panel per pair i -> j: V^i(2°) of the start gait shaded grey, the V^j(2°) boundary of the
@@ -273,81 +359,87 @@ def plot_transitions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, path
         Its mesh.
     params : slipgait.Params
         Model parameters.
-    path : Path
-        PNG file to write.
+    axes : 2 x 2 array of matplotlib.axes.Axes, optional
+        Panels to draw into, one per pair of the ``pair`` dimension; a new figure by default.
 
     Returns
     -------
-    Path
-        ``path``.
+    matplotlib.figure.Figure
+        The figure of the panels.
     """
     tri = _triangulation(mesh)
-    lo = float(regions.attrs.get("alpha_min", 55.0))
-    hi = float(regions.attrs.get("alpha_max", 90.0))
-    pairs = [str(p) for p in regions["pair"].values]
-    fig, axes = plt.subplots(
-        2, 2, figsize=(11.5, 9.5), sharex=True, sharey=True, constrained_layout=True
-    )
+    lo, hi = _alpha_range(regions)
+    pairs = [GaitPair.parse(str(p)) for p in regions["pair"].values]
+    if axes is None:
+        fig, axes = plt.subplots(
+            2, 2, figsize=(11.5, 9.5), sharex=True, sharey=True, constrained_layout=True
+        )
+    axes = np.asarray(axes, dtype=object).reshape(2, 2)
+    fig = axes[0, 0].figure
     sc = None
     for ax, pair in zip(axes.ravel(), pairs, strict=True):
-        start, target = pair.split("->")
-        v_start = np.nan_to_num(_field(regions, "viability", start), nan=-1.0)
-        if v_start.max() >= _V_LEVEL:
-            ax.tricontourf(tri, v_start, levels=[_V_LEVEL, np.inf], colors=["0.85"])
-        _v2_contour(ax, tri, _field(regions, "viability", target), colors="k", linewidths=1.2)
-        steps_start = _field(regions, "steps", start)
-        if steps_start.max() >= 1 and steps_start.min() < 1:
-            ax.tricontour(
-                tri, steps_start, levels=[0.5], colors="0.45", linewidths=0.9, linestyles="--"
-            )
-        alpha = np.asarray(regions["transition_alpha"].sel(pair=pair).values, dtype=np.float64)
-        ok = np.isfinite(alpha)
-        corner = alpha[tri.triangles]
-        n_finite = np.isfinite(corner).sum(axis=1)
-        face = np.where(n_finite > 0, np.nansum(corner, axis=1) / np.maximum(n_finite, 1), lo)
-        tri.set_mask(n_finite < 2)
-        sc = ax.tripcolor(tri, facecolors=face, cmap="turbo", vmin=lo, vmax=hi)
-        tri.set_mask(None)
+        sc = _transition_panel(ax, tri, regions, pair, lo, hi)
         _frame(ax, params)
-        ax.set_title(f"{start} → {target}: {int(ok.sum())} start points")
-        ax.legend(
-            handles=[
-                Patch(facecolor="0.85", label=f"$V^{{{start}}}(2°)$ (start gait)"),
-                Line2D(
-                    [],
-                    [],
-                    color="0.45",
-                    lw=0.9,
-                    ls="--",
-                    label=f"$E_n^{{{start}}}$, n ≥ 1 (start region)",
-                ),
-                Line2D([], [], color="k", lw=1.2, label=f"$V^{{{target}}}(2°)$ (target gait)"),
-            ],
-            loc="lower left",
-            fontsize=8,
-        )
     for ax in axes[0]:
         ax.set_xlabel("")
     for ax in axes[:, 1]:
         ax.set_ylabel("")
     if sc is not None:
         cb = fig.colorbar(sc, ax=list(axes.ravel()), shrink=0.9)
-        cb.set_label("angle of attack of the transition step [degree]")
+        cb.set_label(label("transition_alpha"))
     fig.suptitle(
         "Transitions: one step of the target gait from $E_n$ of the start gait into its "
-        f"$V(2°)$ (E = {params.energy:g} J)"
+        f"$V({_V_TEX})$ (E = {params.energy:g} J)"
     )
-    return _save(fig, path)
+    return fig
 
 
-def _save(fig: plt.Figure, path: Path) -> Path:
+def _save(fig: Figure, path: str | Path) -> Path:
+    """Write a figure atomically and release it (the workflow draws many in one process)."""
     try:
-        return save_figure(fig, path, dpi=130)
+        return save_figure(fig, path, dpi=_DPI)
     finally:
         plt.close(fig)
 
 
-def plot_regions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, outdir: Path) -> list[Path]:
+def plot_finite_stability(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: str | Path
+) -> Path:
+    """Write Fig. NMSRegion (:func:`finite_stability_figure`) to the PNG ``path``; return it."""
+    return _save(finite_stability_figure(regions, mesh, params), path)
+
+
+def plot_viability(regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: str | Path) -> Path:
+    """Write Fig. DARegion (:func:`viability_figure`) to the PNG ``path``; return it."""
+    return _save(viability_figure(regions, mesh, params), path)
+
+
+def plot_one_step_to_stable(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: str | Path
+) -> Path:
+    """Write Fig. OneStepRegion (:func:`one_step_to_stable_figure`) to the PNG ``path``."""
+    return _save(one_step_to_stable_figure(regions, mesh, params), path)
+
+
+def plot_transitions(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, path: str | Path
+) -> Path:
+    """Write Fig. TransRegion (:func:`transitions_figure`) to the PNG ``path``; return it."""
+    return _save(transitions_figure(regions, mesh, params), path)
+
+
+#: The writer of each file of :data:`slipgait.data.paths.REGION_FIGURES`.
+_WRITERS = {
+    "finite_stability.png": plot_finite_stability,
+    "viability.png": plot_viability,
+    "one_step_to_stable.png": plot_one_step_to_stable,
+    "transitions.png": plot_transitions,
+}
+
+
+def plot_regions(
+    regions: xr.Dataset, mesh: xr.Dataset, params: Params, outdir: str | Path
+) -> list[Path]:
     """Write the four region figures.
 
     Parameters
@@ -358,7 +450,7 @@ def plot_regions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, outdir: 
         Its mesh (same points).
     params : slipgait.Params
         Model parameters of the regions' energy.
-    outdir : Path
+    outdir : str or Path
         Folder for the PNGs (created if missing).
 
     Returns
@@ -378,10 +470,4 @@ def plot_regions(regions: xr.Dataset, mesh: xr.Dataset, params: Params, outdir: 
         )
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    writers = {
-        "finite_stability.png": plot_finite_stability,
-        "viability.png": plot_viability,
-        "one_step_to_stable.png": plot_one_step_to_stable,
-        "transitions.png": plot_transitions,
-    }
-    return [writers[name](regions, mesh, params, outdir / name) for name in REGION_FIGURES]
+    return [_WRITERS[name](regions, mesh, params, outdir / name) for name in REGION_FIGURES]

@@ -8,6 +8,8 @@ import pytest
 
 import slipgait
 from slipgait.cli import main
+from slipgait.cli.main import COMMANDS, build_parser
+from slipgait.data.integrity import checksum_path
 
 
 def run(args, capsys):
@@ -96,7 +98,8 @@ def test_sweep_writes_dataset(tmp_path, capsys):
         assert ds[name].dims == ("point",)
     assert float(ds.attrs["param_energy"]) == 830.0
     assert ds["R_outcome"].attrs["flag_meanings"].split()[0] == "success"
-    assert list(tmp_path.iterdir()) == [target]  # nothing half-written beside it
+    # nothing half-written beside it (the data layer's checksum file may be)
+    assert set(tmp_path.iterdir()) - {checksum_path(target)} == {target}
 
 
 def test_console_script_and_module_entry_point():
@@ -127,3 +130,11 @@ def test_console_script_and_module_entry_point():
         check=False,
     )
     assert bad.returncode == 2 and bad.stdout == "" and "Traceback" not in bad.stderr
+
+
+def test_command_table_builds_every_sub_command():
+    assert list(COMMANDS) == ["step", "sweep", "fixed-points", "plan"]
+    parser = build_parser()
+    for name, command in COMMANDS.items():
+        assert command.HELP and callable(command.add_arguments) and callable(command.run)
+        assert name in parser.format_help()

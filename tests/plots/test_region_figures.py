@@ -2,16 +2,27 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 import xarray as xr
+from matplotlib.figure import Figure
 
 import slipgait
+from slipgait.data.integrity import checksum_path
 from slipgait.data.paths import REGION_FIGURES
 from slipgait.mesh import disk_mesh
-from slipgait.plots.regions import plot_regions
+from slipgait.plots.regions import (
+    finite_stability_figure,
+    one_step_to_stable_figure,
+    plot_regions,
+    transitions_figure,
+    viability_figure,
+)
 
 _PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -72,8 +83,9 @@ def test_plot_regions_writes_the_four_pngs(tmp_path: Path, mesh_and_regions):
     for p in out:
         data = p.read_bytes()
         assert data.startswith(_PNG) and len(data) > 20_000
-    # atomic writes leave no temporary files behind
-    assert sorted(x.name for x in (tmp_path / "figs").iterdir()) == sorted(REGION_FIGURES)
+    # atomic writes leave no temporary files behind (the data layer's checksum files may stay)
+    written = set((tmp_path / "figs").iterdir()) - {checksum_path(p) for p in out}
+    assert sorted(x.name for x in written) == sorted(REGION_FIGURES)
 
 
 def test_plot_regions_handles_empty_regions(tmp_path: Path, mesh_and_regions):
@@ -91,3 +103,33 @@ def test_plot_regions_rejects_mismatched_mesh(tmp_path: Path, mesh_and_regions):
     params, mesh, ds = mesh_and_regions
     with pytest.raises(ValueError, match="points"):
         plot_regions(ds.isel(point=slice(0, 100)), mesh, params, tmp_path)
+
+
+@pytest.mark.parametrize(
+    "draw", [finite_stability_figure, viability_figure, one_step_to_stable_figure]
+)
+def test_gait_figures_draw_into_given_axes(draw, mesh_and_regions):
+    params, mesh, ds = mesh_and_regions
+    fig, axes = plt.subplots(1, 3)
+    try:
+        assert draw(ds, mesh, params, axes=axes) is fig
+        assert all(ax.get_title() for ax in axes)
+    finally:
+        plt.close(fig)
+
+
+def test_transitions_figure_returns_a_figure(mesh_and_regions):
+    params, mesh, ds = mesh_and_regions
+    fig = transitions_figure(ds, mesh, params)
+    try:
+        assert isinstance(fig, Figure) and len(fig.axes) == 5  # four panels and a colour bar
+    finally:
+        plt.close(fig)
+
+
+def test_library_selects_no_backend():
+    code = (
+        "import matplotlib; matplotlib.use('pdf'); import slipgait.plots.regions; "
+        "assert matplotlib.get_backend() == 'pdf', matplotlib.get_backend()"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

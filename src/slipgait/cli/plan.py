@@ -1,18 +1,19 @@
-"""Command line of the fixed-point and planner analyses: ``slipgait fixed-points`` and ``plan``.
+"""``slipgait plan``: a sequence of angles of attack from a section point to a target gait.
 
-Importing this module registers both subcommands in :data:`slipgait.cli.EXTRA_COMMANDS`.
 Bad input (unknown gait, angle out of range, energy too low, point off the disk) is a
-:class:`ValueError` or :class:`~slipgait.cli.UsageError`, which ``slipgait`` reports in one line
-with exit status 2. A plan that does not exist is not an input error: ``plan`` then prints one
-line (or the JSON object with ``ok`` false) and exits with status 1.
+:class:`ValueError` or a :class:`~slipgait.cli.common.UsageError`, reported in one line with
+exit status 2. A plan that does not exist is not an input error: ``plan`` then prints one line
+(or the JSON object with ``ok`` false) and exits with status :data:`EXIT_NO_PLAN`.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from slipgait.cli.main import (
-    EXTRA_COMMANDS,
+from slipgait.analyses.planner import Plan, Planner
+from slipgait.cli.common import (
+    EXIT_OK,
+    GAIT_CHOICES,
     UsageError,
     add_model_options,
     emit_json,
@@ -20,87 +21,33 @@ from slipgait.cli.main import (
     params_from,
     positive_int,
 )
+from slipgait.params import Params, check_alpha_deg, check_gait
 
-__all__ = ["add_fixed_points_arguments", "add_plan_arguments", "run_fixed_points", "run_plan"]
+__all__ = ["EXIT_NO_PLAN", "HELP", "add_arguments", "run"]
 
+#: One-line help of the command in ``slipgait --help``.
+HELP = "plan an angle sequence from a section point to a fixed point of a target gait"
+#: Exit status when no plan reaches the target (an answer, not an input error).
 EXIT_NO_PLAN = 1
+#: Monte Carlo trials when ``--noise`` is given without ``--trials``.
+DEFAULT_TRIALS = 50
 
 
-def _complex(z: complex) -> str:
-    sign = "+" if z.imag >= 0 else "-"
-    return f"{z.real:.6f}{sign}{abs(z.imag):.6f}i"
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``slipgait plan``.
 
-
-# ---------------------------------------------------------------------------- fixed-points
-
-
-def add_fixed_points_arguments(parser: argparse.ArgumentParser) -> None:
-    """Arguments of ``slipgait fixed-points``."""
-    parser.add_argument("gait", help="R (running), W (walking) or GR (grounded running)")
-    parser.add_argument(
-        "--alpha", type=finite_number, required=True, help="angle of attack [degree]"
-    )
-    parser.add_argument(
-        "--grid",
-        type=positive_int,
-        default=None,
-        help="points of the diameter vy = 0 scanned for roots (default 2001)",
-    )
-    add_model_options(parser)
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-
-
-def run_fixed_points(args: argparse.Namespace) -> int:
-    """symmetric fixed points of a gait map at one angle, with eigenvalues and stability"""
-    from slipgait.analyses.fixed_points import DEFAULT_GRID, find_fixed_points
-    from slipgait.params import check_alpha_deg, check_gait
-
-    gait = check_gait(args.gait)
-    alpha = check_alpha_deg(args.alpha)
-    n_grid = args.grid if args.grid is not None else DEFAULT_GRID
-    if n_grid < 3:
-        raise UsageError(f"--grid must be at least 3, got {n_grid}")
-    params, tol = params_from(args)
-    found = find_fixed_points(gait, alpha, params, tol, n_grid=n_grid)
-    if args.json:
-        emit_json(
-            {
-                "gait": gait,
-                "alpha": alpha,
-                "energy": params.energy,
-                "n_fixed_points": len(found),
-                "fixed_points": [fp.as_dict() for fp in found],
-            }
-        )
-        return 0
-    plural = "point" if len(found) == 1 else "points"
-    print(
-        f"{gait} at alpha = {alpha:g} deg, E = {params.energy:g} J: "
-        f"{len(found)} symmetric fixed {plural}"
-    )
-    for fp in found:
-        eig = ", ".join(_complex(complex(z)) for z in fp.eigenvalues)
-        verdict = "stable" if fp.stable else "unstable"
-        print(
-            f"  r* = {fp.r:.9f} m, vy* = 0 m/s, vx = {fp.vx:.6f} m/s, "
-            f"period {fp.step_time:.6f} s: eigenvalues {eig} "
-            f"(|lambda|max = {fp.spectral_radius:.6f}): {verdict}"
-        )
-    return 0
-
-
-# ---------------------------------------------------------------------------- plan
-
-
-def add_plan_arguments(parser: argparse.ArgumentParser) -> None:
-    """Arguments of ``slipgait plan``."""
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
     parser.add_argument(
         "--r", type=finite_number, required=True, help="leg length on the section [m]"
     )
     parser.add_argument(
         "--vy", type=finite_number, required=True, help="vertical speed on the section [m/s]"
     )
-    parser.add_argument("--to", required=True, help="target gait: R, W or GR")
+    parser.add_argument("--to", required=True, help=f"target gait: {GAIT_CHOICES}")
     parser.add_argument(
         "--from",
         dest="from_gait",
@@ -143,14 +90,14 @@ def add_plan_arguments(parser: argparse.ArgumentParser) -> None:
         "--trials",
         type=positive_int,
         default=None,
-        help="Monte Carlo: number of trials (default 50)",
+        help=f"Monte Carlo: number of trials (default {DEFAULT_TRIALS})",
     )
     parser.add_argument("--seed", type=int, default=0, help="Monte Carlo: seed (default 0)")
     add_model_options(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def _print_plan(plan, params) -> None:
+def _print_plan(plan: Plan, params: Params) -> None:
     steps = plan.steps
     print(
         f"plan to {plan.target} at E = {params.energy:g} J from (r = {plan.start[0]:g} m, "
@@ -179,19 +126,38 @@ def _print_plan(plan, params) -> None:
         print(f"landing angle error allowed for |vy| < 1e-3 m/s: {tol:.2e} deg")
 
 
-def run_plan(args: argparse.Namespace) -> int:
-    """plan an angle sequence from a section point to a fixed point of a target gait"""
-    from slipgait.analyses.planner import Planner
-    from slipgait.params import check_alpha_deg, check_gait
-
-    to = check_gait(args.to)
-    from_gait = check_gait(args.from_gait) if args.from_gait is not None else None
+def _check(args: argparse.Namespace) -> None:
+    """The input errors argparse cannot see (each a one-line :class:`UsageError`)."""
     if args.noise is None and args.trials is not None:
         raise UsageError("--trials needs --noise SIGMA")
     if args.noise is not None and args.noise < 0:
         raise UsageError(f"--noise must be a non-negative number of degrees, got {args.noise:g}")
     for name, value in (("--alpha-min", args.alpha_min), ("--alpha-max", args.alpha_max)):
         check_alpha_deg(value, name)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Plan, optionally test the plan under angle noise, and print it (or one JSON object).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments of :func:`add_arguments`.
+
+    Returns
+    -------
+    int
+        Exit status: :data:`~slipgait.cli.common.EXIT_OK` with a plan, :data:`EXIT_NO_PLAN`
+        without one.
+
+    Raises
+    ------
+    UsageError
+        If ``--trials`` comes without ``--noise`` or the noise is negative.
+    """
+    to = check_gait(args.to)
+    from_gait = check_gait(args.from_gait) if args.from_gait is not None else None
+    _check(args)
     params, tol = params_from(args)
     planner = Planner(
         params,
@@ -208,14 +174,14 @@ def run_plan(args: argparse.Namespace) -> int:
     out["from"] = from_gait
     mc = None
     if plan.ok and args.noise is not None:
-        trials = args.trials if args.trials is not None else 50
+        trials = args.trials if args.trials is not None else DEFAULT_TRIALS
         mc = planner.monte_carlo(
             args.r, args.vy, to, args.noise, trials, from_gait, args.max_steps, args.seed, plan
         )
         out["monte_carlo"] = mc.as_dict()
     if args.json:
         emit_json(out)
-        return 0 if plan.ok else EXIT_NO_PLAN
+        return EXIT_OK if plan.ok else EXIT_NO_PLAN
     if not plan.ok:
         print(f"no plan: {plan.reason}")
         return EXIT_NO_PLAN
@@ -226,8 +192,4 @@ def run_plan(args: argparse.Namespace) -> int:
             f"monte carlo: sigma {mc.sigma:g} deg, {mc.trials} trials with feedback re-planning: "
             f"success rate {mc.success_rate:.3f} ({ends})"
         )
-    return 0
-
-
-EXTRA_COMMANDS["fixed-points"] = (add_fixed_points_arguments, run_fixed_points)
-EXTRA_COMMANDS["plan"] = (add_plan_arguments, run_plan)
+    return EXIT_OK

@@ -1,0 +1,106 @@
+"""``slipgait fixed-points``: symmetric fixed points of a gait map at one angle of attack.
+
+Bad input (unknown gait, angle out of range, energy too low) is a :class:`ValueError` or a
+:class:`~slipgait.cli.common.UsageError`, reported in one line with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from slipgait.analyses.fixed_points import DEFAULT_GRID, find_fixed_points
+from slipgait.cli.common import (
+    EXIT_OK,
+    GAIT_HELP,
+    UsageError,
+    add_model_options,
+    emit_json,
+    finite_number,
+    params_from,
+    positive_int,
+)
+from slipgait.params import check_alpha_deg, check_gait
+
+__all__ = ["HELP", "add_arguments", "run"]
+
+#: One-line help of the command in ``slipgait --help``.
+HELP = "symmetric fixed points of a gait map at one angle, with eigenvalues and stability"
+
+
+def _complex(z: complex) -> str:
+    sign = "+" if z.imag >= 0 else "-"
+    return f"{z.real:.6f}{sign}{abs(z.imag):.6f}i"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``slipgait fixed-points``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
+    parser.add_argument("gait", help=GAIT_HELP)
+    parser.add_argument(
+        "--alpha", type=finite_number, required=True, help="angle of attack [degree]"
+    )
+    parser.add_argument(
+        "--grid",
+        type=positive_int,
+        default=None,
+        help="points of the diameter vy = 0 scanned for roots (default 2001)",
+    )
+    add_model_options(parser)
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Find the fixed points and print them (one line each, or one JSON object with ``--json``).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments of :func:`add_arguments`.
+
+    Returns
+    -------
+    int
+        Exit status :data:`~slipgait.cli.common.EXIT_OK` (also when there is none).
+
+    Raises
+    ------
+    UsageError
+        If ``--grid`` is below 3.
+    """
+    gait = check_gait(args.gait)
+    alpha = check_alpha_deg(args.alpha)
+    n_grid = args.grid if args.grid is not None else DEFAULT_GRID
+    if n_grid < 3:
+        raise UsageError(f"--grid must be at least 3, got {n_grid}")
+    params, tol = params_from(args)
+    found = find_fixed_points(gait, alpha, params, tol, n_grid=n_grid)
+    if args.json:
+        emit_json(
+            {
+                "gait": gait,
+                "alpha": alpha,
+                "energy": params.energy,
+                "n_fixed_points": len(found),
+                "fixed_points": [fp.as_dict() for fp in found],
+            }
+        )
+        return EXIT_OK
+    plural = "point" if len(found) == 1 else "points"
+    print(
+        f"{gait} at alpha = {alpha:g} deg, E = {params.energy:g} J: "
+        f"{len(found)} symmetric fixed {plural}"
+    )
+    for fp in found:
+        eig = ", ".join(_complex(complex(z)) for z in fp.eigenvalues)
+        verdict = "stable" if fp.stable else "unstable"
+        print(
+            f"  r* = {fp.r:.9f} m, vy* = 0 m/s, vx = {fp.vx:.6f} m/s, "
+            f"period {fp.step_time:.6f} s: eigenvalues {eig} "
+            f"(|lambda|max = {fp.spectral_radius:.6f}): {verdict}"
+        )
+    return EXIT_OK

@@ -17,7 +17,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .core import layout
 from .core import maps as kernels
-from .core.outcomes import CHART_NAMES, GAIT_NAMES, OUTCOME_NAMES
+from .core.outcomes import GAIT_NAMES, OUTCOME_NAMES
+from .motion import Trajectory
 from .params import Params, Tolerances, check_alpha_deg, check_gait
 from .vocabulary import Family, Gait, Outcome
 
@@ -64,7 +65,7 @@ def _none_if_nan(x: float) -> float | None:
     return None if x is None or not math.isfinite(x) else float(x)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class StepResult:
     """Outcome of one step on the section S.
 
@@ -73,19 +74,29 @@ class StepResult:
     ok : bool
         True when a step of the requested gait reached S.
     outcome : int
-        Outcome code (:data:`slipgait.OUTCOME_NAMES`).
+        Outcome code (:class:`slipgait.Outcome`, :data:`slipgait.OUTCOME_NAMES`).
     outcome_name : str
-        Name of the code.
+        Name of the code (``"success"``, ``"fell"``, ...).
     gait : str or None
         Label of the step that actually happened ("R", "W", "GR"), None if none.
-    r, vy, vx : float
-        Section point after the step [m, m/s, m/s]; NaN when not ok.
+    r : float
+        Leg length on S after the step [m]; NaN when not ok.
+    vy : float
+        Vertical velocity on S after the step [m/s]; NaN when not ok.
+    vx : float
+        Horizontal velocity on S after the step [m/s]; NaN when not ok.
     step_time : float
         Time from S to S [s]; NaN when not ok.
     step_length : float
         Distance between the stance feet at the two crossings of S [m].
     energy_error : float
         |E_after - E| [J]; NaN when not ok.
+
+    Examples
+    --------
+    >>> import slipgait
+    >>> slipgait.step("W", 0.976289775, 0.0, 70.0)  # doctest: +ELLIPSIS
+    StepResult(W success: r = 0.97629 m, vy = ... m/s, vx = 1.1135 m/s, T = 0.4192 s, ...)
     """
 
     ok: bool
@@ -116,8 +127,29 @@ class StepResult:
             energy_error=float(out[layout.OUT_ENERGY_ERROR]),
         )
 
+    def __repr__(self) -> str:
+        gait = self.gait or "-"
+        if not self.ok:
+            return f"StepResult({gait} failed: {self.outcome_name})"
+        return (
+            f"StepResult({gait} {self.outcome_name}: r = {self.r:.5f} m, vy = {self.vy:.3g} m/s, "
+            f"vx = {self.vx:.4f} m/s, T = {self.step_time:.4f} s, "
+            f"length = {self.step_length:.4f} m)"
+        )
+
+    @property
+    def description(self) -> str:
+        """One sentence saying what happened (:attr:`slipgait.Outcome.description`)."""
+        return Outcome(self.outcome).description
+
+    def to_dict(self) -> dict:
+        """The same as :meth:`as_dict`."""
+        return self.as_dict()
+
     def as_dict(self) -> dict:
-        """JSON-ready dict (NaN becomes None)."""
+        """JSON-ready dict (NaN becomes None): ``ok``, ``outcome`` (name), ``outcome_code``,
+        ``gait``, ``r`` [m], ``vy``, ``vx`` [m/s], ``step_time`` [s], ``step_length`` [m],
+        ``energy_error`` [J]."""
         return {
             "ok": self.ok,
             "outcome": self.outcome_name,
@@ -432,43 +464,6 @@ def constant_alpha_steps(
     return steps
 
 
-@dataclass(frozen=True)
-class Trajectory:
-    """Continuous path of the centre of mass through a sequence of steps.
-
-    Attributes
-    ----------
-    t, x, y, vx, vy : ndarray
-        Time [s], position [m] and velocity [m/s] of the body; x from the first
-        stance foot.
-    chart : ndarray of int8
-        0 flight, 1 single stance, 2 double stance (:data:`CHART_NAMES`).
-    energy : ndarray
-        Total energy along the path [J].
-    foot, back_foot : ndarray
-        x of the (front) stance foot and of the back foot in double stance [m]
-        (NaN where there is none).
-    steps : list of StepResult
-        The steps taken (the last one failed if the sequence did not complete).
-    section_index : ndarray of int
-        Sample index of every crossing of S, the start included.
-    """
-
-    t: NDArray
-    x: NDArray
-    y: NDArray
-    vx: NDArray
-    vy: NDArray
-    chart: NDArray
-    energy: NDArray
-    foot: NDArray
-    back_foot: NDArray
-    steps: list
-    section_index: NDArray
-
-    chart_names = CHART_NAMES
-
-
 def trajectory(
     r: float,
     vy: float,
@@ -483,6 +478,32 @@ def trajectory(
     Samples are taken every ``dt`` [s] on the integrator's dense output, plus
     every chart switch exactly. Stops after the first failed step (its samples
     up to the failure are kept).
+
+    Parameters
+    ----------
+    r, vy : float
+        Start point on S [m, m/s].
+    alphas_deg : sequence of float
+        Angle of attack of each step [degree].
+    gaits : str or sequence of str
+        One gait for every step, or one per step.
+    params, tol : Params, Tolerances, optional
+        Model and integrator (defaults: the paper's).
+    dt : float
+        Sampling interval [s].
+
+    Returns
+    -------
+    Trajectory
+        Samples, steps, and the derived ground reaction forces and energies.
+
+    Examples
+    --------
+    >>> import slipgait
+    >>> tr = slipgait.trajectory(0.976289775, 0.0, [70.0] * 2, "W")
+    >>> tr  # doctest: +ELLIPSIS
+    Trajectory(W,W: 2 of 2 steps; ... samples, 0.838 s, ... m; E = 820 J)
+    >>> ds = tr.to_xarray()  # dims time; forces grf_* [N] and grf_*_bw [body weights]
     """
     params = params or Params()
     tol = tol or Tolerances()
@@ -548,4 +569,7 @@ def trajectory(
         back_foot=data[:, layout.S_BACK_FOOT],
         steps=steps,
         section_index=np.asarray(section_index, dtype=np.int64),
+        params=params,
+        alphas_deg=tuple(float(a) for a in alphas),
+        gaits=tuple(Gait.parse(g).name for g in labels),
     )

@@ -12,6 +12,9 @@ deterministic: the same vertex count always gives the same mesh.
 
 Vertex order: the ``n_boundary`` boundary vertices come first, counter-clockwise
 from ``vy_hat = 0, r_hat = L``; the interior spiral follows, from the centre out.
+
+:func:`sample_disk` gives points of the disk without a mesh (random or spiral, uniform in
+area in hat coordinates), in the physical coordinates (r, vy) the maps take.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ __all__ = [
     "boundary_count",
     "disk_mesh",
     "disk_points",
+    "sample_disk",
     "triangulate",
 ]
 
@@ -189,6 +193,63 @@ def disk_mesh(params: Params, n_vertices: int) -> xr.Dataset:
         },
     )
     return ds
+
+
+def sample_disk(
+    params: Params,
+    n: int,
+    seed: int | np.random.Generator | None = None,
+    method: str = "uniform",
+) -> tuple[np.ndarray, np.ndarray]:
+    """Points of the energy disk of the section S, uniform in area in hat coordinates.
+
+    Parameters
+    ----------
+    params : slipgait.Params
+        Model parameters and energy; the disk is ``r_hat^2 + vy_hat^2 <= L^2``.
+    n : int
+        Number of points, at least 1.
+    seed : int, numpy.random.Generator or None
+        Random seed or generator of ``method="uniform"`` (None: fresh entropy).
+    method : {"uniform", "sunflower"}
+        ``"uniform"``: independent random points, uniform in area. ``"sunflower"``: the
+        deterministic Fibonacci spiral (evenly spread, equal area per point; ``seed``
+        is ignored).
+
+    Returns
+    -------
+    r, vy : numpy.ndarray
+        Section points in physical coordinates, leg length [m] and vertical velocity
+        [m/s], shape (n,); every point passes :meth:`slipgait.Params.check_point`.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a positive integer or ``method`` is unknown.
+
+    Examples
+    --------
+    >>> import slipgait
+    >>> from slipgait.mesh import sample_disk
+    >>> r, vy = sample_disk(slipgait.Params(), 4, seed=1)
+    >>> slipgait.step_arrays("W", r, vy, 70.0)["outcome"].shape
+    (4,)
+    """
+    count = int(n)
+    if count != n or count < 1:
+        raise ValueError(f"n must be a positive integer, got {n!r}")
+    # area-uniform radius: the fraction of the disk inside rho is (rho / L)^2
+    if method == "uniform":
+        rng = np.random.default_rng(seed)
+        u, phi = rng.random(count), 2.0 * math.pi * rng.random(count)
+    elif method == "sunflower":
+        k = np.arange(count, dtype=np.float64)
+        u, phi = (k + 0.5) / count, _GOLDEN_ANGLE * k
+    else:
+        raise ValueError(f"unknown method {method!r}: expected 'uniform' or 'sunflower'")
+    rho = params.L * np.sqrt(u)
+    r, vy = params.from_hat(rho * np.cos(phi), rho * np.sin(phi))
+    return np.asarray(r, dtype=np.float64), np.asarray(vy, dtype=np.float64)
 
 
 def _check_count(n_vertices: int) -> int:

@@ -1,5 +1,5 @@
 # Stage 5: the paper's quantitative statements checked against the data
-# (slipgait.analyses.claims.evaluate_claims).
+# (slipgait.analyses.claims.evaluate_claims): three-state verdicts with their reasons.
 
 
 rule claims:
@@ -8,6 +8,10 @@ rule claims:
         regions=energy_path(REGIONS),
         # the area weights of the fractions of the disk and the triangles of the plateau
         mesh=energy_path(MESH),
+        # the running basin's explanation rests on the fixed points: the continuation of
+        # the symmetric ones and the 2-D orbit search (rules fixed_points and orbits)
+        fixed_points=energy_path(FIXED_POINTS),
+        orbits=energy_path("orbits.json"),
     output:
         energy_path(CLAIMS),
     log:

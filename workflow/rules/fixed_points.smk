@@ -22,3 +22,38 @@ rule fixed_points:
         "../envs/slipgait.yaml"
     script:
         "../scripts/fixed_points.py"
+
+
+# Stage: the 2-D orbit search (slipgait.analyses.fixed_points.orbits): every fixed point,
+# symmetric or not, and every period-2 orbit of R, W and GR, by Newton's method on
+# P^p(x) - x = 0 from a grid of starts (no sign change of vy' needed), with eigenvalues.
+# On a coarser angle grid than the continuation (ORBITS_ALPHA_COUNT angles over the same
+# range; 1 degree apart for the default 55-90 degree), to keep the default workflow cheap;
+# orbits.json says which grid it used. The claims read it.
+#   results_dir/E{energy}/orbits.json
+ORBITS_JSON = "orbits.json"
+ORBITS_ALPHA_COUNT = 36
+
+
+rule orbits:
+    output:
+        energy_path(ORBITS_JSON),
+    log:
+        energy_log("orbits"),
+    params:
+        model=model_params,
+        tolerances=tolerance_params,
+        # the continuation's angle range, at most ORBITS_ALPHA_COUNT angles
+        alpha=lambda wildcards: {
+            **alpha_params(wildcards),
+            "count": min(int(alpha_params(wildcards)["count"]), ORBITS_ALPHA_COUNT),
+        },
+    threads: 1
+    resources:
+        mem_mb=lambda wildcards, attempt: 1000 * attempt,
+        # about 5e5 steps per gait at 36 angles, and the fixed cost of ~1000 step calls
+        runtime=lambda wildcards, attempt: 15 * attempt,
+    conda:
+        "../envs/slipgait.yaml"
+    script:
+        "../scripts/orbits.py"

@@ -6,7 +6,7 @@ from _wflog import run
 
 from slipgait import Params, Tolerances
 from slipgait.analyses.claims import evaluate_claims
-from slipgait.data.io import open_dataset, write_json
+from slipgait.data.io import open_dataset, read_json, write_json
 from slipgait.data.provenance import provenance_attrs
 
 LOG = logging.getLogger("slipgait.workflow")
@@ -18,13 +18,16 @@ def main(smk) -> None:
     maps = open_dataset(smk.input.maps)
     regions = open_dataset(smk.input.regions)
     mesh = open_dataset(smk.input.mesh)
-    claims = evaluate_claims(maps, regions, params, mesh)
+    fixed_points = open_dataset(smk.input.fixed_points)
+    orbits = read_json(smk.input.orbits)
+    claims = evaluate_claims(maps, regions, params, mesh, fixed_points, orbits)
     for claim in claims:
-        LOG.info("%s", claim)
+        LOG.info("%s: %s (%s)", claim["id"], claim["verdict"], claim["reason"])
     document = {
         "energy": params.energy,
         "provenance": provenance_attrs(params, tol),
         "regions_max_steps": regions.attrs.get("max_steps"),
+        "orbit_search_n_alpha": orbits.get("n_alpha"),
         "claims": claims,
     }
     # NaN in the measured numbers becomes null here, in the data layer's one JSON writer

@@ -27,11 +27,17 @@ Fraction of the disk (area-weighted on the mesh)
     areas (:func:`vertex_areas`) of its vertices over their total (:func:`disk_fraction`).
     It is in [0, 1] and the whole disk is 1; it is not the share of vertices, which over-counts
     the boundary circle, whose vertices are denser than the interior's.
+Verdict
+    Every claim checked against the data is *reproduced*, *not reproduced* or *not testable
+    here* (:class:`Verdict`): not testable where the data cannot decide the criterion (an
+    empty set to intersect, a cap below the paper's, an input that was not computed), always
+    with the reason in numbers.
 """
 
 from __future__ import annotations
 
 import math
+from enum import StrEnum
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -40,7 +46,9 @@ __all__ = [
     "PAPER_MAX_STEPS",
     "STABLE_SET_TEXT",
     "STABLE_VY_TOL",
+    "VERDICTS",
     "VIABILITY_THRESHOLD",
+    "Verdict",
     "at_cap",
     "disk_fraction",
     "disk_fraction_below",
@@ -68,6 +76,18 @@ VIABILITY_THRESHOLD = 2.0
 
 #: The paper's cap on the steps counted under a constant angle [-].
 PAPER_MAX_STEPS = 25
+
+
+class Verdict(StrEnum):
+    """The three verdicts of a claim checked against the data (the value is the record's)."""
+
+    REPRODUCED = "reproduced"
+    NOT_REPRODUCED = "not reproduced"
+    NOT_TESTABLE = "not testable here"
+
+
+#: The verdicts in report order.
+VERDICTS = tuple(Verdict)
 
 
 def in_stable_set(vy: ArrayLike, tol: float = STABLE_VY_TOL) -> NDArray[np.bool_]:

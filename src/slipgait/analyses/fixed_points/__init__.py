@@ -27,6 +27,11 @@ Continuation (:mod:`.continuation`)
     branches; changes of stability bisected in alpha to :data:`ALPHA_BISECTION_TOL`, ends of
     existence likewise; sub-grid stable windows searched next to local minima of rho below
     1 + :data:`SUBGRID_RHO_MARGIN`.
+Orbit search (:mod:`.orbits`)
+    Every fixed point (symmetric or not) and every period-2 orbit, by a damped Newton method
+    on P^p(x) - x = 0 in the chart from a grid of starts and the local minima of |P^p(x) - x|
+    on a dense scan: no sign change of vy' needed. Deduplicated, classified (symmetric,
+    asymmetric, period-2), with the eigenvalues of the return map.
 Dataset (:mod:`.dataset`)
     :func:`fixed_points_dataset`, bare (CF attributes and provenance come from the data layer).
     The figure is :func:`slipgait.plots.fixed_points.plot_fixed_points`.
@@ -41,7 +46,13 @@ from slipgait.analyses.fixed_points.continuation import (
     fixed_point_curves,
 )
 from slipgait.analyses.fixed_points.dataset import fixed_points_dataset
-from slipgait.analyses.fixed_points.jacobian import JACOBIAN_STEP, JACOBIAN_TOL, map_jacobian
+from slipgait.analyses.fixed_points.jacobian import (
+    JACOBIAN_STEP,
+    JACOBIAN_TOL,
+    map_jacobian,
+    stereo_jacobians,
+)
+from slipgait.analyses.fixed_points.orbits import Orbit, OrbitSearch, orbit_search, search_orbits
 from slipgait.analyses.fixed_points.roots import (
     DEFAULT_GRID,
     FIXED_POINT_R_TOL,
@@ -59,12 +70,17 @@ __all__ = [
     "SUBGRID_RHO_MARGIN",
     "FixedPoint",
     "FixedPointCurves",
+    "Orbit",
+    "OrbitSearch",
     "StableRange",
     "find_fixed_points",
     "fixed_point_at_radius",
     "fixed_point_curves",
     "fixed_points_dataset",
     "map_jacobian",
+    "orbit_search",
+    "search_orbits",
     "section_from_stereo",
     "stereo_from_section",
+    "stereo_jacobians",
 ]

@@ -22,7 +22,7 @@ from slipgait.maps import step_arrays
 from slipgait.params import Params, Tolerances, check_alpha_deg, check_gait
 from slipgait.vocabulary import is_success
 
-__all__ = ["JACOBIAN_STEP", "JACOBIAN_TOL", "map_jacobian"]
+__all__ = ["JACOBIAN_STEP", "JACOBIAN_TOL", "map_jacobian", "stereo_jacobians"]
 
 #: Finite-difference step of the Jacobian, relative to the disk radius L [-].
 JACOBIAN_STEP = 1e-5
@@ -60,6 +60,66 @@ def _stereo_jacobian(ok: NDArray, img: NDArray, hh: float) -> NDArray:
         elif ok[0] and oks[0] and oks[1]:
             j_st[:, col] = (3.0 * img[0] - 4.0 * m1 + m2) / (2.0 * hh)
     return j_st
+
+
+def stereo_jacobians(
+    gait: str,
+    r: NDArray,
+    vy: NDArray,
+    alpha_deg: NDArray,
+    params: Params | None = None,
+    tol: Tolerances | None = None,
+    h: float = JACOBIAN_STEP,
+) -> NDArray:
+    """Jacobians of one ``gait`` step in the stereographic chart, d(u', w')/d(u, w), for many
+    points at once (one step call).
+
+    The same differences as :func:`map_jacobian` (central, else one-sided second order, else
+    NaN). The chart Jacobians of the points of an orbit multiply to the Jacobian of the
+    orbit's return map, whose eigenvalues do not depend on the chart, also on the rim.
+
+    Parameters
+    ----------
+    gait : {"R", "W", "GR"}
+        Gait map.
+    r, vy : array_like
+        Section points [m, m/s], shape (k,).
+    alpha_deg : array_like
+        Angle of attack of each point [degree], shape (k,) (or one angle).
+    params : Params, optional
+        Model parameters (default: paper Table I).
+    tol : Tolerances, optional
+        Integrator tolerances of the perturbed steps (default :data:`JACOBIAN_TOL`).
+    h : float, optional
+        Step in the stereographic coordinates, relative to L [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (k, 2, 2) [-]; NaN where a derivative could not be formed.
+    """
+    params = params or Params()
+    tol = tol or JACOBIAN_TOL
+    gait = check_gait(gait)
+    r = np.atleast_1d(np.asarray(r, dtype=np.float64))
+    vy = np.atleast_1d(np.asarray(vy, dtype=np.float64))
+    alpha = np.broadcast_to(np.asarray(alpha_deg, dtype=np.float64), r.shape)
+    for a in np.unique(alpha):
+        check_alpha_deg(float(a))
+    hh = float(h) * params.L
+    u0, w0 = (np.asarray(x, dtype=np.float64) for x in stereo_from_section(params, r, vy))
+    # rows as in _perturbed_steps: the point, then -2h, -h, +h, +2h in u, then in w
+    offsets = np.array([-2.0, -1.0, 1.0, 2.0]) * hh
+    k = r.size
+    us = np.concatenate([u0[:, None], u0[:, None] + offsets, np.repeat(u0[:, None], 4, 1)], 1)
+    ws = np.concatenate([w0[:, None], np.repeat(w0[:, None], 4, 1), w0[:, None] + offsets], 1)
+    rs, vys = section_from_stereo(params, us.ravel(), ws.ravel())
+    res = step_arrays(gait, rs, vys, np.repeat(alpha, 9), params, tol)
+    ok = is_success(res["outcome"]) & np.isfinite(res["r"]) & np.isfinite(res["vy"])
+    img = np.stack(stereo_from_section(params, res["r"], res["vy"]), axis=1)
+    img[~ok] = np.nan
+    ok, img = ok.reshape(k, 9), img.reshape(k, 9, 2)
+    return np.stack([_stereo_jacobian(ok[i], img[i], hh) for i in range(k)])
 
 
 def map_jacobian(

@@ -7,6 +7,9 @@ Steps to go
     ``level0`` (0 or 1 on the goal set, inf elsewhere) (:func:`steps_to_go`). Dense images, one
     index array per gait of shape (n_alpha, n_state) with -1 for "no edge", become edges with
     :func:`image_edges`.
+Angle to the stable set
+    :func:`angle_to_vy_zero`: the angle of attack in a bracket at which one step lands on vy = 0
+    (Brent's method on single steps), shared by the fixed-point continuation and the planner.
 Beam search
     :func:`beam_search` grows a frontier depth by depth: ``expand`` makes the children of the
     frontier, ``select`` keeps a few of them; ``stop`` ends the search early. The caller's nodes,
@@ -23,9 +26,15 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import brentq
+
+from slipgait.maps import step
+from slipgait.params import Params, Tolerances
 
 __all__ = [
     "BeamResult",
+    "VyZero",
+    "angle_to_vy_zero",
     "beam_search",
     "farthest_point_fill",
     "first_unique",
@@ -209,3 +218,76 @@ def farthest_point_fill(
         chosen.append(i)
         d = np.minimum(d, np.linalg.norm(pts - pts[i], axis=1))
     return chosen
+
+
+#: Brent's tolerances of :func:`angle_to_vy_zero`: absolute [degree] and relative.
+ANGLE_XTOL = 1e-13
+ANGLE_RTOL = 4.0 * np.finfo(float).eps
+
+
+class _StepFailed(Exception):
+    """A step inside the bracket failed: there is no continuous vy' to solve."""
+
+
+@dataclass(frozen=True)
+class VyZero:
+    """Where a step lands on vy' = 0: the angle and vy' at the bracket's two ends."""
+
+    alpha: float  # [degree]
+    vy_lo: float  # vy' of the step at alpha_lo [m/s]
+    vy_hi: float  # vy' of the step at alpha_hi [m/s]
+
+
+def angle_to_vy_zero(
+    gait: str,
+    r: float,
+    vy: float,
+    alpha_lo: float,
+    alpha_hi: float,
+    params: Params,
+    tol: Tolerances,
+) -> VyZero | None:
+    """Angle in [alpha_lo, alpha_hi] whose step from (r, vy) lands on vy' = 0.
+
+    Brent's method (xtol :data:`ANGLE_XTOL` degree, rtol :data:`ANGLE_RTOL`) on single steps;
+    the two ends must give a sign change of vy' (or one of them a zero).
+
+    Parameters
+    ----------
+    gait : {"R", "W", "GR"}
+        Gait of the step.
+    r, vy : float
+        Start point on the section [m], [m/s].
+    alpha_lo, alpha_hi : float
+        Bracket of the angle of attack [degree].
+    params : Params
+        Model parameters.
+    tol : Tolerances
+        Integrator tolerances.
+
+    Returns
+    -------
+    VyZero or None
+        The angle [degree] and vy' at the bracket's ends [m/s]; None without a sign change or
+        if a step in the bracket fails.
+    """
+
+    def vy_image(alpha: float) -> float:
+        res = step(gait, r, vy, alpha, params, tol)
+        if not res.ok:
+            raise _StepFailed
+        return res.vy
+
+    try:
+        f_lo, f_hi = vy_image(alpha_lo), vy_image(alpha_hi)
+        if f_lo == 0.0:
+            alpha = float(alpha_lo)
+        elif f_hi == 0.0:
+            alpha = float(alpha_hi)
+        elif np.sign(f_lo) == np.sign(f_hi):
+            return None
+        else:
+            alpha = float(brentq(vy_image, alpha_lo, alpha_hi, xtol=ANGLE_XTOL, rtol=ANGLE_RTOL))
+    except _StepFailed:
+        return None
+    return VyZero(alpha, f_lo, f_hi)

@@ -19,6 +19,7 @@ from scipy.optimize import brentq
 
 from slipgait.analyses.fixed_points.chart import section_from_stereo
 from slipgait.analyses.fixed_points.jacobian import JACOBIAN_TOL, map_jacobian
+from slipgait.analyses.search import angle_to_vy_zero
 from slipgait.maps import step, step_arrays
 from slipgait.params import Params, Tolerances, check_alpha_deg, check_gait
 from slipgait.vocabulary import is_success
@@ -288,24 +289,10 @@ def fixed_point_at_radius(
     tol = tol or Tolerances()
     gait = check_gait(gait)
 
-    def f(alpha: float) -> float:
-        res = step(gait, r, 0.0, alpha, params, tol)
-        if not res.ok:
-            raise _StepFailed
-        return res.vy
-
-    try:
-        fa, fb = f(alpha_lo), f(alpha_hi)
-        if fa == 0.0:
-            alpha = alpha_lo
-        elif fb == 0.0:
-            alpha = alpha_hi
-        elif np.sign(fa) == np.sign(fb):
-            return None
-        else:
-            alpha = float(brentq(f, alpha_lo, alpha_hi, xtol=1e-13, rtol=_RTOL))
-    except _StepFailed:
+    zero = angle_to_vy_zero(gait, r, 0.0, alpha_lo, alpha_hi, params, tol)
+    if zero is None:
         return None
+    alpha = zero.alpha
     res = step(gait, r, 0.0, alpha, params, tol)
     if not res.ok or abs(res.r - r) > FIXED_POINT_R_TOL:
         return None

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import brentq
 
 from slipgait.analyses.fixed_points import fixed_point_curves, map_jacobian
 from slipgait.analyses.planner import monte_carlo as mc
@@ -15,7 +14,12 @@ from slipgait.analyses.planner.cells import CellMap, levels
 from slipgait.analyses.planner.constants import GOAL_VY_TOL, MERGE_CELL, WINDOW_TOL
 from slipgait.analyses.planner.results import MonteCarloResult, Plan, PlannedStep
 from slipgait.analyses.planner.targets import TargetSet, landing_brackets
-from slipgait.analyses.search import beam_search, farthest_point_fill, first_unique
+from slipgait.analyses.search import (
+    angle_to_vy_zero,
+    beam_search,
+    farthest_point_fill,
+    first_unique,
+)
 from slipgait.analyses.table import OneStepTable
 from slipgait.analyses.windows import grid_margins, window_around
 from slipgait.maps import iterate, step
@@ -32,10 +36,6 @@ class _Node:
     path: tuple  # of (gait, alpha [degree], r_before [m], vy_before [m/s])
     margin: float  # smallest grid margin along the path [degree]
     switched: bool  # a step of the target gait has been taken
-
-
-class _Failed(Exception):
-    pass
 
 
 class Planner:
@@ -200,24 +200,10 @@ class Planner:
         """
         p, tol = self.params, self.tol
 
-        def f(a: float) -> float:
-            res = step(to, node.r, node.vy, a, p, tol)
-            if not res.ok:
-                raise _Failed
-            return res.vy
-
-        try:
-            fa, fb = f(a_lo), f(a_hi)
-            if fa == 0.0:
-                alpha = a_lo
-            elif fb == 0.0:
-                alpha = a_hi
-            elif np.sign(fa) == np.sign(fb):
-                return None
-            else:
-                alpha = float(brentq(f, a_lo, a_hi, xtol=1e-13, rtol=4 * np.finfo(float).eps))
-        except _Failed:
+        zero = angle_to_vy_zero(to, node.r, node.vy, a_lo, a_hi, p, tol)
+        if zero is None:
             return None
+        alpha = zero.alpha
         land = step(to, node.r, node.vy, alpha, p, tol)
         if not land.ok:
             return None
@@ -230,7 +216,7 @@ class Planner:
         hold = iterate(to, land.r, land.vy, [alpha_star] * self.hold_steps, p, tol)
         if len(hold) < self.hold_steps or not hold[-1].ok:
             return None
-        slope = (fb - fa) / (a_hi - a_lo)
+        slope = (zero.vy_hi - zero.vy_lo) / (a_hi - a_lo)
         return alpha, land, alpha_star, slope, seg_stable
 
     # ---------------------------------------------------------------- plan

@@ -12,6 +12,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 M, K, R0, G = 80.0, 15000.0, 1.0, 9.81
+#: atol = ATOL_RATIO * rtol, the ratio of slipgait's defaults (1e-12 / 1e-10).
+ATOL_RATIO = 1e-2
 
 
 def _single(t, u):
@@ -53,9 +55,9 @@ def _vx(u):
     return -rd * np.cos(th) + r * thd * np.sin(th)
 
 
-def _run(rhs, u0, events, rtol, t_max=5.0):
+def _run(rhs, u0, events, rtol, method="DOP853", t_max=5.0):
     sol = solve_ivp(
-        rhs, (0.0, t_max), u0, method="DOP853", rtol=rtol, atol=rtol * 1e-2, events=events
+        rhs, (0.0, t_max), u0, method=method, rtol=rtol, atol=rtol * ATOL_RATIO, events=events
     )
     for i, te in enumerate(sol.t_events):
         if len(te):
@@ -64,9 +66,19 @@ def _run(rhs, u0, events, rtol, t_max=5.0):
 
 
 def baseline_step(
-    family: str, r: float, vy: float, alpha_deg: float, energy: float = 820.0, rtol: float = 1e-11
+    family: str,
+    r: float,
+    vy: float,
+    alpha_deg: float,
+    energy: float = 820.0,
+    rtol: float = 1e-11,
+    method: str = "DOP853",
 ):
-    """One R or D map; returns (outcome name, r', vy', label)."""
+    """One R or D map; returns (outcome name, r' [m], vy' [m/s], label).
+
+    ``method`` is any ``solve_ivp`` method ("DOP853", "RK45", "LSODA", ...); the
+    absolute tolerance is ``ATOL_RATIO * rtol`` for every chart.
+    """
     a = np.radians(alpha_deg)
     omega = np.sqrt(K / M)
     L2 = 2 / K * (energy - M * G * (R0 - M * G / (2 * K)))
@@ -77,7 +89,7 @@ def baseline_step(
     common = [_event(lambda u: u[0] * np.sin(u[1]), -1), _event(_vx, -1)]
     fails = ["fell", "moved_backwards"]
     if family == "R":
-        i, t, u = _run(_single, u, [_event(lambda u: u[0] - R0, 1)] + common, rtol)
+        i, t, u = _run(_single, u, [_event(lambda u: u[0] - R0, 1)] + common, rtol, method)
         if i != 0:
             return (fails[i - 1] if i > 0 else "time_limit"), np.nan, np.nan, None
         x, y = -R0 * np.cos(u[1]), R0 * np.sin(u[1])
@@ -91,9 +103,9 @@ def baseline_step(
             fly,
             (0, 5.0),
             [x, y, vx, vyf],
-            method="DOP853",
+            method=method,
             rtol=rtol,
-            atol=rtol * 1e-2,
+            atol=rtol * ATOL_RATIO,
             events=[_event(lambda s: s[1] - h, -1)],
         )
         if not len(sol.t_events[0]):
@@ -102,7 +114,7 @@ def baseline_step(
         label = "R"
     else:
         td = _event(lambda u: u[0] * np.sin(u[1]) - R0 * np.sin(a), -1)
-        i, t, u = _run(_single, u, [_event(lambda u: u[0] - R0, 1)] + common + [td], rtol)
+        i, t, u = _run(_single, u, [_event(lambda u: u[0] - R0, 1)] + common + [td], rtol, method)
         if i == 0:
             return "liftoff_before_touchdown", np.nan, np.nan, None
         if i in (1, 2):
@@ -125,7 +137,7 @@ def baseline_step(
             _event(lambda u: u[0] - R0, 1),
             _event(lambda u: u[1] - np.pi / 2, 1),
         ] + common
-        i, t, u = _run(_double(x_to), ud, ev, rtol)
+        i, t, u = _run(_double(x_to), ud, ev, rtol, method)
         names = [None, "front_liftoff_in_double_stance", "section_in_double_stance"] + fails
         if i != 0:
             return (names[i] if i > 0 else "time_limit"), np.nan, np.nan, label
@@ -140,7 +152,7 @@ def baseline_step(
             ]
         )
     ev = [_event(lambda u: u[0] - R0, 1), _event(lambda u: u[1] - np.pi / 2, 1)] + common
-    i, t, u = _run(_single, u_start, ev, rtol)
+    i, t, u = _run(_single, u_start, ev, rtol, method)
     if i != 1:
         names = ["liftoff_before_section", None] + fails
         return (names[i] if i >= 0 else "time_limit"), np.nan, np.nan, label

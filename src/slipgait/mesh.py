@@ -20,12 +20,14 @@ area in hat coordinates), in the physical coordinates (r, vy) the maps take.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
-from scipy.spatial import Delaunay
 
 from slipgait.params import Params
+
+if TYPE_CHECKING:  # xarray and scipy load when a mesh is built: `import slipgait` stays light
+    import xarray as xr
 
 __all__ = [
     "BOUNDARY_RATIO",
@@ -131,6 +133,8 @@ def triangulate(x: np.ndarray, y: np.ndarray) -> np.ndarray:
         If some point is not a vertex of the triangulation (duplicate points).
     """
     points = np.column_stack([np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)])
+    from scipy.spatial import Delaunay
+
     tri = Delaunay(points)
     if len(tri.coplanar) > 0:
         raise ValueError(f"{len(tri.coplanar)} points are not mesh vertices (duplicates?)")
@@ -177,6 +181,8 @@ def disk_mesh(params: Params, n_vertices: int) -> xr.Dataset:
     r_hat, vy_hat, n_boundary = disk_points(radius, n_vertices)
     triangles = triangulate(r_hat, vy_hat)
     r, vy = params.from_hat(r_hat, vy_hat)
+    import xarray as xr
+
     ds = xr.Dataset(
         data_vars={"triangles": (("triangle", "corner"), triangles)},
         coords={

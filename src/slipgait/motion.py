@@ -14,13 +14,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 from numpy.typing import NDArray
 
 from .core.outcomes import CHART_DOUBLE_STANCE, CHART_FLIGHT, CHART_NAMES
 from .params import Params
+
+if TYPE_CHECKING:  # xarray is imported when a dataset is asked for: `import slipgait` stays light
+    import xarray as xr
 
 __all__ = ["Trajectory"]
 
@@ -333,6 +336,8 @@ class Trajectory:
             ``section_index``. ``.to_dataframe()`` gives a pandas DataFrame.
         """
         data = {name: ("time", np.asarray(getattr(self, name))) for name in _VARIABLES}
+        import xarray as xr
+
         ds = xr.Dataset(data, coords={"time": ("time", np.asarray(self.t))})
         for name, (units, long_name) in _VARIABLES.items():
             ds[name].attrs = {"units": units, "long_name": long_name}

@@ -18,6 +18,7 @@ parts:
       - file: notebooks/one_step
       - file: notebooks/transitions
       - file: notebooks/claims
+      - file: notebooks/claims_variants
       - file: notebooks/transition_example
       - file: notebooks/fixed_points
       - file: notebooks/planner

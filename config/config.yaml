@@ -40,4 +40,13 @@ regions:
   max_steps: 25      # cap of the finite-stability step count (the paper: 25)
   threads: 2
 
+# the claims' variants (rule claim_variants, book energy only): the coarse run swept with the
+# tolerances above and with the paper's numerics (Tolerances.paper_numerics())
+variants:
+  n_vertices: 2000   # mesh of the coarse run
+  alpha_count: 100   # angles of the coarse run (alpha min..max above)
+  max_steps: 25
+  threads: 2
+  chains_at_default: false  # the (vertex, angle) chains at the default resolution: minutes
+
 results_dir: results

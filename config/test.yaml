@@ -33,4 +33,10 @@ transition_example:
   scan_branches: 30
   beam_width: 24
   field_vertices: 300
+variants:
+  n_vertices: 200
+  alpha_count: 6
+  max_steps: 3
+  threads: 1
+  chains_at_default: true
 results_dir: results

@@ -177,6 +177,19 @@ def test_claims_output(tiny_results):
         assert key in document["provenance"], key
 
 
+def test_claim_variants_output(tiny_results):
+    document = json.loads((_e820(tiny_results) / "claim_variants.json").read_text())
+    assert set(document["resolutions"]) == {"default", "coarse"}
+    results = document["results"]
+    assert "paper_numerics" in results and "interpolated" in results
+    for claims in results.values():
+        for per_resolution in claims.values():
+            rec = per_resolution["coarse"]  # every variant runs at the coarse resolution
+            assert rec["verdict"] in {"reproduced", "not reproduced", "not testable here"}
+    for key in PROVENANCE:
+        assert key in document["provenance"], key
+
+
 def test_every_output_records_provenance(tiny_results):
     per_energy = sorted(_e820(tiny_results).rglob("*.nc"))
     names = sorted(p.name for p in per_energy)
@@ -198,7 +211,7 @@ def test_every_output_records_provenance(tiny_results):
 def test_every_job_wrote_its_log(tiny_results):
     logs = _e820(tiny_results) / "logs"
     expected = ["mesh.log", "merge_maps.log", "regions.log", "region_figures.log", "claims.log"]
-    expected += ["fixed_points.log", "energy_summary.log"]
+    expected += ["fixed_points.log", "energy_summary.log", "claim_variants.log"]
     expected += [f"sweep_{i:03d}.log" for i in range(N_CHUNKS)]
     for name in expected:
         text = (logs / name).read_text()
@@ -239,6 +252,7 @@ def test_lint_is_clean(tmp_path, run_snakemake):
         (None, {"mesh": 3, "sweep_chunk": 24}),
         ("paper.yaml", {"mesh": 1, "sweep_chunk": 40}),
         ("energies.yaml", {"mesh": 7, "sweep_chunk": 56}),
+        ("atlas.yaml", {"mesh": 3, "sweep_chunk": 24, "atlas": 1}),
     ],
 )
 def test_shipped_configs_are_valid(tmp_path, extra, jobs, run_snakemake):

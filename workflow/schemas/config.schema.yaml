@@ -144,6 +144,24 @@ properties:
         type: integer
         minimum: 1
         default: 2
+  variants:
+    description: >-
+      Resolution of the claims' variants run (slipgait.analyses.claims.variants, rule
+      claim_variants, at the book energy): the coarse mesh and angle grid swept with the
+      config's tolerances and with the paper's numerics; every key is optional.
+    type: object
+    additionalProperties: false
+    properties:
+      n_vertices: {type: integer, minimum: 12, default: 2000, description: Mesh vertices of the coarse run.}
+      alpha_count: {type: integer, minimum: 2, default: 100, description: Angles of the coarse run (alpha min..max of the config).}
+      max_steps: {type: integer, minimum: 1, maximum: 32767, default: 25, description: Step cap of the coarse run.}
+      threads: {type: integer, minimum: 1, default: 2, description: Threads of the variants job.}
+      chains_at_default:
+        type: boolean
+        default: false
+        description: >-
+          Also simulate every constant-angle chain at the default resolution (the variants
+          mean_over_pairs and paper_failure_rules there; minutes at the default config).
   transition_example:
     description: >-
       Sizes of the 26-step transition example search (keyword arguments of

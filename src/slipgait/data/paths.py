@@ -10,11 +10,13 @@ agree on where things are::
     {results_dir}/E820/regions.nc
     {results_dir}/E820/figures/finite_stability.png ...
     {results_dir}/E820/claims.json
+    {results_dir}/E820/claim_variants.json (the book energy only)
     {results_dir}/E820/fixed_points.nc, figures/fixed_points.png
     {results_dir}/E820/energy_summary.nc
     {results_dir}/E820/transition_example.json, figures/transition_*.png, transition.gif
     {results_dir}/E820/logs/*.log
     {results_dir}/energy_study.nc, figures/energy_study*.png, logs/*.log
+    {results_dir}/atlas.nc, figures/atlas.png (config/atlas.yaml)
 
 Energies are written without a trailing ``.0`` (820 J -> ``E820``, 820.5 J ->
 ``E820.5``) and the text always reads back to the same float.
@@ -32,8 +34,11 @@ __all__ = [
     "CHUNK_PATTERN",
     "CHUNK_TEMPLATE",
     "CLAIMS",
+    "CLAIM_VARIANTS",
     "ENERGY_PATTERN",
     "ENERGY_PREFIX",
+    "ATLAS",
+    "ATLAS_FIGURE",
     "ENERGY_STUDY",
     "ENERGY_STUDY_FIGURES",
     "ENERGY_SUMMARY",
@@ -76,6 +81,8 @@ MESH = "mesh.nc"
 MAPS = "maps.nc"
 REGIONS = "regions.nc"
 CLAIMS = "claims.json"
+#: The claims under model, numerics and reading variants (slipgait.analyses.claims.variants).
+CLAIM_VARIANTS = "claim_variants.json"
 FIXED_POINTS = "fixed_points.nc"
 ENERGY_SUMMARY = "energy_summary.nc"
 TRANSITION_EXAMPLE = "transition_example.json"
@@ -85,6 +92,10 @@ LOGS_DIR = "logs"
 
 #: File names directly in the results folder (results combining every energy).
 ENERGY_STUDY = "energy_study.nc"
+#: The atlas of self-stable gaits over (alpha, k) and (alpha, E) (slipgait.analyses.atlas).
+ATLAS = "atlas.nc"
+#: Its stability diagrams, in ``figures/`` of the results folder.
+ATLAS_FIGURE = "atlas.png"
 
 #: Prefix of an energy folder's name (``E820``).
 ENERGY_PREFIX = "E"

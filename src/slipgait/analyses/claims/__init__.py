@@ -85,6 +85,8 @@ def evaluate_claims(
     mesh: xr.Dataset,
     fixed_points: xr.Dataset | None = None,
     orbits: dict[str, Any] | None = None,
+    mean_reading: str = "reached",
+    steps_per_alpha: dict[str, Any] | None = None,
 ) -> list[dict]:
     """Evaluate the paper's quantitative statements on one energy's results.
 
@@ -104,6 +106,11 @@ def evaluate_claims(
     orbits : dict, optional
         The orbit search (:meth:`slipgait.analyses.fixed_points.orbits.OrbitSearch.as_dict`,
         ``orbits.json``). Without both, the running basin's explanation is not testable.
+    mean_reading : str, optional
+        How the mean step counts are taken (:data:`~.common.MEAN_READINGS`); the default is
+        the claims' reading, the others are variants (:mod:`.variants`).
+    steps_per_alpha : dict of str to numpy.ndarray, optional
+        Constant-angle counts per gait, shape (n_alpha, n_point); needed by the "pairs" reading.
 
     Returns
     -------
@@ -120,5 +127,7 @@ def evaluate_claims(
         is not the regions' mesh, or the fixed points or the orbit record lack their keys.
     """
     check_inputs(regions, mesh)
-    d = gather_inputs(maps, regions, params, mesh, fixed_points, orbits)
+    d = gather_inputs(
+        maps, regions, params, mesh, fixed_points, orbits, mean_reading, steps_per_alpha
+    )
     return [claim(d) for claim in _CLAIMS]

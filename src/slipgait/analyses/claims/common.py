@@ -25,6 +25,7 @@ from slipgait.params import Params
 from slipgait.vocabulary import GAITS
 
 __all__ = [
+    "MEAN_READINGS",
     "PARTS",
     "Inputs",
     "check_inputs",
@@ -37,6 +38,17 @@ __all__ = [
 
 #: The parts of a claim: a whole claim, or the two halves of a compound one.
 PARTS = ("whole", "observation", "explanation")
+
+#: The readings of "an average of n steps" (the paper: "the system can perform an average of
+#: 10 steps in R"): which counts the mean runs over, and how they are weighted. "reached" is
+#: the claims' reading; the others are variants (slipgait.analyses.claims.variants).
+MEAN_READINGS = {
+    "reached": "vertex mean of the best count over the vertices with at least one step",
+    "all": "vertex mean of the best count over all vertices (E_0 counts 0)",
+    "reached_area": "area-weighted mean of the best count over the vertices with at least one step",
+    "pairs": "mean of the constant-angle counts over the (vertex, angle) pairs with at least "
+    "one step (every angle, not the best one)",
+}
 
 
 @dataclass(frozen=True)
@@ -61,6 +73,19 @@ class Inputs:
     triangles: np.ndarray
     fixed_points: xr.Dataset | None = None
     orbits: dict | None = None
+    mean_reading: str = "reached"
+    steps_per_alpha: dict[str, np.ndarray] | None = None  # (n_alpha, n_point), "pairs" only
+
+    def mean(self, gait: str) -> float:
+        """Mean step count of a gait in this record's reading (:data:`MEAN_READINGS`) [-]."""
+        per_alpha = None if self.steps_per_alpha is None else self.steps_per_alpha[gait]
+        return mean_steps(self.steps[gait], self.mean_reading, self.weights, per_alpha)
+
+    def reading_note(self) -> str:
+        """Empty in the claims' reading of the mean, else the reading in words (criteria)."""
+        if self.mean_reading == "reached":
+            return ""
+        return f" [variant reading of the mean: {MEAN_READINGS[self.mean_reading]}]"
 
 
 def short(value: Any) -> str:
@@ -99,10 +124,35 @@ def entry(
     }
 
 
-def mean_steps(steps: np.ndarray) -> float:
-    """Mean step count over the vertices with at least one step (a vertex mean) [-]."""
+def mean_steps(
+    steps: np.ndarray,
+    reading: str = "reached",
+    weights: np.ndarray | None = None,
+    per_alpha: np.ndarray | None = None,
+) -> float:
+    """Mean step count [-]; by default over the vertices with at least one step (a vertex mean).
+
+    ``reading`` is one of :data:`MEAN_READINGS`: "all" includes the vertices of E_0,
+    "reached_area" weights the vertices by their lumped ``weights`` [m^2], "pairs" averages
+    ``per_alpha`` (the constant-angle counts, shape (n_alpha, n_point)) over its entries >= 1.
+    NaN where nothing is averaged.
+    """
+    if reading not in MEAN_READINGS:
+        raise ValueError(f"mean reading must be one of {list(MEAN_READINGS)}, got {reading!r}")
+    if reading == "pairs":
+        if per_alpha is None:
+            raise ValueError("the 'pairs' reading needs the constant-angle counts per_alpha")
+        steps = np.asarray(per_alpha).ravel()
+    if reading == "all":
+        return float(np.mean(steps)) if np.size(steps) else float("nan")
     reached = steps >= 1
-    return float(steps[reached].mean()) if reached.any() else float("nan")
+    if not reached.any():
+        return float("nan")
+    if reading == "reached_area":
+        if weights is None:
+            raise ValueError("the 'reached_area' reading needs the vertex weights")
+        return float(np.average(steps[reached], weights=np.asarray(weights)[reached]))
+    return float(steps[reached].mean())
 
 
 def _steps(regions: xr.Dataset, gait: str, name: str = "steps") -> np.ndarray:
@@ -146,9 +196,15 @@ def gather_inputs(
     mesh: xr.Dataset,
     fixed_points: xr.Dataset | None = None,
     orbits: dict | None = None,
+    mean_reading: str = "reached",
+    steps_per_alpha: dict[str, np.ndarray] | None = None,
 ) -> Inputs:
     """The :class:`Inputs` of one energy (the arguments as for ``evaluate_claims``)."""
     _check_evidence(fixed_points, orbits)
+    if mean_reading not in MEAN_READINGS:
+        raise ValueError(f"mean reading must be one of {list(MEAN_READINGS)}, got {mean_reading!r}")
+    if mean_reading == "pairs" and steps_per_alpha is None:
+        raise ValueError("the 'pairs' reading of the mean needs steps_per_alpha")
     alphas = np.asarray(maps["alpha"].values, dtype=np.float64)
     d_alpha = float(np.mean(np.diff(alphas))) if alphas.size > 1 else float("nan")
     cap = int(regions.attrs.get("max_steps", int(regions["steps"].max())))
@@ -179,6 +235,8 @@ def gather_inputs(
         triangles=np.asarray(mesh["triangles"].values, dtype=np.int64),
         fixed_points=fixed_points,
         orbits=orbits,
+        mean_reading=mean_reading,
+        steps_per_alpha=steps_per_alpha,
     )
 
 

@@ -45,7 +45,7 @@ _BASIN_STATEMENT = (
 
 def running_mean_steps(d: Inputs) -> dict[str, Any]:
     """The record of "an average of 10 steps in R" (mean over vertices with >= 1 step)."""
-    mean_r, mean_r_i = mean_steps(d.steps[_R]), mean_steps(d.steps_i[_R])
+    mean_r, mean_r_i = d.mean(_R), mean_steps(d.steps_i[_R])
     reached = d.steps[_R] >= 1
     if not np.isfinite(mean_r):
         verdict, reason = Verdict.NOT_TESTABLE, "no running vertex takes a step"
@@ -62,7 +62,8 @@ def running_mean_steps(d: Inputs) -> dict[str, Any]:
         "In despite of the low resolution in the angles, the system can perform an average "
         "of 10 steps in R",
         "mean of the best constant-angle step count of R over the vertices with at least one "
-        f"step (E_n, n >= 1), by direct simulation, within {MEAN_REL_TOL:.0%} of 10",
+        f"step (E_n, n >= 1), by direct simulation, within {MEAN_REL_TOL:.0%} of 10"
+        + d.reading_note(),
         {
             **d.grid,
             "mean_steps_R": mean_r,
@@ -121,7 +122,7 @@ def plateau_w_gr(d: Inputs) -> dict[str, Any]:
 
 def running_hardest(d: Inputs) -> dict[str, Any]:
     """The record of "running is more difficult" (mean step counts of the gaits)."""
-    means = {g: mean_steps(d.steps[g]) for g in GAITS}
+    means = {g: d.mean(g) for g in GAITS}
     missing = [g for g in GAITS if not np.isfinite(means[g])]
     if missing:
         verdict = Verdict.NOT_TESTABLE
@@ -137,7 +138,8 @@ def running_hardest(d: Inputs) -> dict[str, Any]:
         "running_hardest",
         "Results, finite stability",
         "This means that running is more difficult at this energy level than the other two gaits",
-        "mean step count (over vertices with >= 1 step) of R below those of W and of GR",
+        "mean step count (over vertices with >= 1 step) of R below those of W and of GR"
+        + d.reading_note(),
         {**d.grid, **{f"mean_steps_{g}": means[g] for g in means}},
         verdict,
         reason,

@@ -1,0 +1,49 @@
+# Stage: the claims under model, numerics and reading variants
+# (slipgait.analyses.claims.variants), at the energy the book shows (config book_energy).
+# Two resolutions: the default run's maps and regions, and a coarse run swept here with the
+# config's tolerances and with the paper's numerics (Tolerances.paper_numerics()). Sizes come
+# from the optional config section `variants` (n_vertices, alpha_count, max_steps, threads,
+# chains_at_default); the defaults (2,000 vertices x 100 angles, 25 steps) take about a
+# minute on 2 cores.
+#   results_dir/E{book_energy}/claim_variants.json: "results" is variant -> claim ->
+#   resolution ("default", "coarse") -> {measured, verdict, reason, headline}, null where a
+#   variant was not computed at that resolution; "sentences" one line per claim not
+#   reproduced at the default run; "failure_rules" our outcomes against the paper's rules.
+
+from slipgait.data.paths import CLAIM_VARIANTS
+
+VARIANT_OPTIONS = {
+    "n_vertices": 2000,
+    "alpha_count": 100,
+    "max_steps": 25,
+    "threads": 2,
+    "chains_at_default": False,
+    **dict(config.get("variants", {})),
+}
+VARIANT_TARGETS = [CLAIM_VARIANTS]
+
+
+rule claim_variants:
+    input:
+        maps=energy_path(MAPS, BOOK_ENERGY),
+        regions=energy_path(REGIONS, BOOK_ENERGY),
+        mesh=energy_path(MESH, BOOK_ENERGY),
+        fixed_points=energy_path(FIXED_POINTS, BOOK_ENERGY),
+        orbits=energy_path(ORBITS_JSON, BOOK_ENERGY),
+    output:
+        energy_path(CLAIM_VARIANTS, BOOK_ENERGY),
+    log:
+        energy_log("claim_variants", BOOK_ENERGY),
+    params:
+        model={**config["params"], "energy": float(config["book_energy"])},
+        tolerances=dict(config["tolerances"]),
+        alpha=dict(config["alpha"]),
+        options=VARIANT_OPTIONS,
+    threads: int(VARIANT_OPTIONS["threads"])
+    resources:
+        mem_mb=lambda wildcards, attempt: merge_mem_mb(wildcards, attempt) + 500,
+        runtime=lambda wildcards, attempt: 20 * attempt,
+    conda:
+        "../envs/slipgait.yaml"
+    script:
+        "../scripts/variants.py"

@@ -26,6 +26,10 @@ Datasets (see :data:`DATASET_VARIABLES`):
 ``fixed_points``
     dims ``gait``, ``alpha``, ``eig`` (2): fixed points of the one-step maps and
     their eigenvalues.
+``atlas``
+    dims ``gait``, ``k``, ``energy``, ``alpha``, ``stable_range``: the fixed points, their
+    spectral radius and stability over (alpha, k) at one energy and over (alpha, E) at one
+    stiffness (:mod:`slipgait.analyses.atlas`).
 """
 
 from __future__ import annotations
@@ -37,6 +41,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from slipgait.analyses.atlas import ATLAS_AXES, slice_variables
 from slipgait.analyses.terms import STABLE_VY_TOL, VIABILITY_THRESHOLD
 from slipgait.core.outcomes import GAIT_NAMES, GAIT_NONE
 from slipgait.vocabulary import GAITS, TRANSITION_PAIRS, Family, Gait, Outcome
@@ -280,6 +285,58 @@ _ENERGY_STUDY: dict[str, dict[str, Any]] = {
 }
 
 
+def _atlas_plane(axis: str, held: str) -> dict[str, dict[str, Any]]:
+    """The variables of one plane of the atlas (slipgait.analyses.atlas.slice_variables)."""
+    names = slice_variables(axis)
+    where = f"over (gait, {axis}, alpha) at fixed {held}"
+    return {
+        names["r_star"]: {
+            "units": "m",
+            "long_name": f"leg length r on S of the fixed point, {where}",
+        },
+        names["spectral_radius"]: {
+            "units": "1",
+            "long_name": f"spectral radius of the linearised map at the fixed point, {where}",
+        },
+        names["stable"]: {
+            "long_name": "linear stability of the fixed point (all eigenvalues inside the "
+            f"unit circle), {where}",
+            "flag_values": [0, 1],
+            "flag_meanings": "unstable stable",
+            "comment": "0 also where the gait has no fixed point (r_star is NaN there)",
+        },
+        names["n_fixed_points"]: {
+            "units": "1",
+            "long_name": f"number of symmetric fixed points of the one-step map found, {where}",
+        },
+        names["stable_alpha_min"]: {
+            "units": "degree",
+            "long_name": f"lower end of a self-stable interval of angles of attack (refined), "
+            f"over (gait, {axis}, stable_range) at fixed {held}",
+        },
+        names["stable_alpha_max"]: {
+            "units": "degree",
+            "long_name": f"upper end of a self-stable interval of angles of attack (refined), "
+            f"over (gait, {axis}, stable_range) at fixed {held}",
+        },
+        names["stable_width"]: {
+            "units": "degree",
+            "long_name": "total length of the self-stable intervals of angles of attack, "
+            f"over (gait, {axis}) at fixed {held}",
+        },
+    }
+
+
+_ATLAS: dict[str, dict[str, Any]] = {
+    **_atlas_plane(ATLAS_AXES[0], "energy"),
+    **_atlas_plane(ATLAS_AXES[1], "leg stiffness k"),
+}
+
+_ATLAS_COORDS: dict[str, dict[str, Any]] = {
+    "k": {"units": "N m-1", "long_name": "leg stiffness"},
+}
+
+
 def _freeze(table: Mapping[str, Mapping[str, Any]]) -> Mapping[str, Mapping[str, Any]]:
     return MappingProxyType({name: MappingProxyType(dict(attrs)) for name, attrs in table.items()})
 
@@ -287,6 +344,8 @@ def _freeze(table: Mapping[str, Mapping[str, Any]]) -> Mapping[str, Mapping[str,
 #: CF attributes of every variable and coordinate, by variable name.
 VARIABLE_ATTRS: Mapping[str, Mapping[str, Any]] = _freeze(
     {**_COORDS, **_MESH, **_MAPS, **_REGIONS, **_FIXED_POINTS, **_ENERGY_STUDY}
+    | _ATLAS_COORDS
+    | _ATLAS
 )
 
 #: Data variables of each dataset of the package (coordinates excluded).
@@ -297,6 +356,7 @@ DATASET_VARIABLES: Mapping[str, tuple[str, ...]] = MappingProxyType(
         "regions": tuple(_REGIONS),
         "fixed_points": tuple(_FIXED_POINTS),
         "energy_study": tuple(name for name in _ENERGY_STUDY if name != "energy"),
+        "atlas": tuple(_ATLAS),
     }
 )
 

@@ -1,5 +1,6 @@
 # Stage 5: the paper's quantitative statements checked against the data
 # (slipgait.analyses.claims.evaluate_claims): three-state verdicts with their reasons.
+from slipgait.data.paths import ORBITS
 
 
 rule claims:
@@ -11,7 +12,7 @@ rule claims:
         # the running basin's explanation rests on the fixed points: the continuation of
         # the symmetric ones and the 2-D orbit search (rules fixed_points and orbits)
         fixed_points=energy_path(FIXED_POINTS),
-        orbits=energy_path("orbits.json"),
+        orbits=energy_path(ORBITS),
     output:
         energy_path(CLAIMS),
     log:

@@ -31,13 +31,12 @@ rule fixed_points:
 # range; 1 degree apart for the default 55-90 degree), to keep the default workflow cheap;
 # orbits.json says which grid it used. The claims read it.
 #   results_dir/E{energy}/orbits.json
-ORBITS_JSON = "orbits.json"
 ORBITS_ALPHA_COUNT = 36
 
 
 rule orbits:
     output:
-        energy_path(ORBITS_JSON),
+        energy_path(ORBITS),
     log:
         energy_log("orbits"),
     params:

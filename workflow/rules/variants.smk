@@ -29,7 +29,7 @@ rule claim_variants:
         regions=energy_path(REGIONS, BOOK_ENERGY),
         mesh=energy_path(MESH, BOOK_ENERGY),
         fixed_points=energy_path(FIXED_POINTS, BOOK_ENERGY),
-        orbits=energy_path(ORBITS_JSON, BOOK_ENERGY),
+        orbits=energy_path(ORBITS, BOOK_ENERGY),
     output:
         energy_path(CLAIM_VARIANTS, BOOK_ENERGY),
     log:

@@ -35,6 +35,7 @@ __all__ = [
     "CHUNK_TEMPLATE",
     "CLAIMS",
     "CLAIM_VARIANTS",
+    "ORBITS",
     "ENERGY_PATTERN",
     "ENERGY_PREFIX",
     "ATLAS",
@@ -84,6 +85,8 @@ CLAIMS = "claims.json"
 #: The claims under model, numerics and reading variants (slipgait.analyses.claims.variants).
 CLAIM_VARIANTS = "claim_variants.json"
 FIXED_POINTS = "fixed_points.nc"
+#: The 2-D orbit search: fixed points and period-2 orbits, symmetric or not.
+ORBITS = "orbits.json"
 ENERGY_SUMMARY = "energy_summary.nc"
 TRANSITION_EXAMPLE = "transition_example.json"
 CHUNKS_DIR = "chunks"

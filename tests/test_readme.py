@@ -1,0 +1,58 @@
+"""The README's examples run as written, and it needs nothing outside the repository."""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+
+
+def _blocks(language: str) -> list[str]:
+    return re.findall(rf"```{language}\n(.*?)```", README, flags=re.S)
+
+
+def test_python_example_runs(tmp_path):
+    (code,) = _blocks("python")
+    proc = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=900
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "StepResult(" in proc.stdout
+
+
+def _console_commands() -> list[tuple[str, str]]:
+    """(command, the output line the README shows for it, or '') of the console block."""
+    (block,) = _blocks("console")
+    lines = block.strip().splitlines()
+    pairs = []
+    for i, line in enumerate(lines):
+        if line.startswith("$ "):
+            shown = lines[i + 1] if i + 1 < len(lines) and not lines[i + 1].startswith("$") else ""
+            pairs.append((line[2:], shown))
+    return pairs
+
+
+@pytest.mark.parametrize("command,shown", _console_commands(), ids=lambda c: str(c)[:40])
+def test_console_examples_run_and_print_what_the_readme_shows(tmp_path, command, shown):
+    exe = str(Path(sys.executable).with_name("slipgait"))
+    argv = [exe, *command.split()[1:]]
+    proc = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    if shown.startswith("{"):
+        printed = json.loads(proc.stdout)
+        expected = json.loads(shown.replace(", ...}", "}"))
+        for key, value in expected.items():
+            if isinstance(value, float):
+                assert printed[key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+            else:
+                assert printed[key] == value, key
+
+
+def test_readme_needs_nothing_outside_the_repository():
+    assert "../" not in README.replace("../.venv", "")
+    assert "DESIGN.md" not in README

@@ -2,15 +2,19 @@
 # parameters and resource estimates. Everything here runs when the workflow is
 # parsed, i.e. before any job, so a bad config value stops the run at once.
 
+import base64
 import math
 import os
+import sys
 from pathlib import Path
 
 import jsonschema
+import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from slipgait.data.datasets import alpha_grid, chunk_bounds
+from slipgait.data.integrity import check_results
 from slipgait.data.paths import (
     CHUNK_PATTERN,
     CHUNK_TEMPLATE,
@@ -94,10 +98,90 @@ def _validate_config(config):
     return energies, tolerances
 
 
+def _canonical(value, schema):
+    """``value`` with the mappings' keys in the schema's order and numbers as the schema types.
+
+    Snakemake compares a job's ``params:`` by their text (repr); a dict's text follows its
+    key order and ``80`` is not ``80.0``. Canonical values make the same settings, in any
+    order or spelling, the same params, so that they never trigger a rerun.
+    """
+    schema = schema or {}
+    kind = schema.get("type")
+    if isinstance(value, dict):
+        props = schema.get("properties", {})
+        order = {key: i for i, key in enumerate(props)}
+        keys = sorted(value, key=lambda key: (order.get(key, len(order)), str(key)))
+        return {key: _canonical(value[key], props.get(key)) for key in keys}
+    if isinstance(value, list):
+        return [_canonical(item, schema.get("items")) for item in value]
+    if kind == "number" and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    return value
+
+
+def _canonicalise(config):
+    schema = yaml.safe_load(Path(workflow.basedir, "schemas", "config.schema.yaml").read_text())
+    canonical = _canonical(dict(config), schema)
+    config.clear()
+    config.update(canonical)
+
+
+def _check_results_dir(results):
+    """A one-line error if the results folder cannot be a folder this run writes into."""
+    path = Path(results)
+    for folder in (path, *path.parents):
+        if not (folder.exists() or folder.is_symlink()):
+            continue
+        if not folder.is_dir():
+            what = "is" if folder == path else f"lies in {str(folder)!r}, which is"
+            raise _config_error("results_dir", f"{results!r} {what} a file, not a folder")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise _config_error("results_dir", f"{str(folder)!r} is not writable")
+        return
+
+
+def _incomplete_outputs():
+    """Outputs Snakemake has marked incomplete (left to --rerun-incomplete, not judged here)."""
+    folder = Path(".snakemake", "incomplete")
+    names = []
+    for marker in folder.rglob("*") if folder.is_dir() else ():
+        parts = marker.relative_to(folder).parts
+        if not marker.is_file() or parts[-1] == "migration_underway":
+            continue
+        try:
+            names.append(base64.urlsafe_b64decode("".join(p.lstrip("@") for p in parts)).decode())
+        except ValueError:
+            continue
+    return names
+
+
+def _check_existing_results(results):
+    """Remove the damaged results before the DAG is built, one line each.
+
+    A damaged file (truncated, or not the bytes its checksum file records; see
+    slipgait.data.integrity) is removed, so Snakemake plans the jobs that rebuild it and
+    what depends on it as soon as a target needs it (a final output always; a sweep chunk
+    when maps.nc must be merged again), and no job ever reads it. Valid files are never
+    touched, valid outputs downstream of a damaged intermediate file are kept. This runs
+    at every parse of the workflow by the main snakemake process (--dry-run included,
+    which then shows the rebuild), not in the jobs of a cluster run.
+    """
+    for path, reason, removed in check_results(results, skip=_incomplete_outputs()):
+        if removed:
+            action = "removed it: `snakemake -j2` rebuilds it where an output needs it"
+        else:
+            action = "not written by this workflow: delete or move it"
+        print(f"slipgait: damaged result {path} ({reason}); {action}", file=sys.stderr)
+
+
 ENERGIES, TOLERANCES = _validate_config(config)
+_canonicalise(config)
 # the checkout holding this workflow; envs/slipgait.post-deploy.sh installs it (--sdm conda)
 os.environ.setdefault("SLIPGAIT_SOURCE", str(Path(workflow.basedir).resolve().parent))
 RESULTS = config["results_dir"].rstrip("/")
+_check_results_dir(RESULTS)
+if getattr(workflow, "is_main_process", True):  # not in the jobs of a cluster run
+    _check_existing_results(RESULTS)
 N_CHUNKS = config["sweep"]["chunks"]
 CHUNKS = [chunk_label(i) for i in range(N_CHUNKS)]
 BOOK_ENERGY = format_energy(config["book_energy"])
@@ -139,13 +223,17 @@ def final_targets(per_energy, global_targets):
     return targets + [results_path(name) for name in global_targets]
 
 
+# The params of the rules: built from the canonical config (_canonicalise), so their
+# text, which Snakemake compares to decide on reruns, does not depend on the key order.
+
+
 def model_params(wildcards):
     """Keyword arguments of slipgait.Params for the job's energy."""
     return {**config["params"], "energy": float(wildcards.energy)}
 
 
 def tolerance_params(wildcards):
-    """Keyword arguments of slipgait.Tolerances (as validated)."""
+    """Keyword arguments of slipgait.Tolerances (as validated, canonical order)."""
     return dict(config["tolerances"])
 
 

@@ -7,7 +7,10 @@
 :mod:`~slipgait.data.datasets`
     The maps dataset: angle grid, chunks, sweep, merge.
 :mod:`~slipgait.data.io`
-    Atomic writes of netCDF, JSON (NaN as ``null``) and figures.
+    Atomic writes of netCDF, JSON (NaN as ``null``) and figures; verified reads.
+:mod:`~slipgait.data.integrity`
+    The checksum file beside every written file, and the checks of a file, a dataset's
+    dims and variables, and a whole results folder.
 :mod:`~slipgait.data.paths`
     The layout of the results folder, imported by the Snakemake rules too.
 """

@@ -24,7 +24,9 @@ import numpy as np
 import xarray as xr
 
 from slipgait.data.attrs import DATASET_VARIABLES, apply_cf_attrs
+from slipgait.data.integrity import ResultError
 from slipgait.data.provenance import (
+    TOLERANCE_PREFIX,
     params_from_attrs,
     settings_differences,
     source_commits,
@@ -33,16 +35,19 @@ from slipgait.data.provenance import (
 )
 from slipgait.maps import numba_threads, sweep
 from slipgait.params import Params, Tolerances
-from slipgait.vocabulary import Family
+from slipgait.vocabulary import Family, Outcome
 
 __all__ = [
     "FLOAT32_SUFFIXES",
+    "NUMERICAL_FAILURES",
     "POINT_COORDS",
+    "UnusableMapsError",
     "alpha_grid",
     "chunk_alphas",
     "chunk_bounds",
     "maps_dataset",
     "merge_maps",
+    "require_usable",
     "sweep_maps",
 ]
 
@@ -335,3 +340,79 @@ def merge_maps(
     merged.attrs = {k: v for k, v in first.attrs.items()}
     merged = apply_cf_attrs(merged)
     return with_provenance(merged, params_from_attrs(first), tolerances_from_attrs(first), **extra)
+
+
+#: Outcomes that say nothing about the model: the integrator gave up or the chart timed
+#: out. A map family with only these (and points outside the stance domain, which are
+#: not integrated) was computed with unusable integrator settings.
+NUMERICAL_FAILURES = (Outcome.INTEGRATOR_FAILURE, Outcome.TIME_LIMIT, Outcome.INVALID_STATE)
+_NOT_INTEGRATED = (Outcome.OUTSIDE_STANCE_DOMAIN,)
+
+
+class UnusableMapsError(ResultError, ValueError):
+    """A maps dataset in which a whole map family produced nothing usable."""
+
+
+def _outcome_counts(outcome: np.ndarray) -> str:
+    codes, counts = np.unique(outcome, return_counts=True)
+    pairs = zip(codes, counts, strict=True)
+    return ", ".join(f"{Outcome(int(c)).label} {int(n)}" for c, n in pairs)
+
+
+def require_usable(maps: xr.Dataset, where: str, whole_grid: bool = False) -> xr.Dataset:
+    """Stop if a map family of a maps dataset produced nothing usable.
+
+    A family (R or D) is unusable if every integrated step ended in a numerical
+    failure (:data:`NUMERICAL_FAILURES`): no physical outcome, success or fall, at all.
+    A chunk of the angle grid may have no successful step of a family (no running
+    step succeeds at 55 degrees), so only with ``whole_grid`` (a merged maps dataset)
+    is a family without any successful step an error too.
+
+    Parameters
+    ----------
+    maps : xarray.Dataset
+        A maps dataset (chunk or merged).
+    where : str
+        What it is, for the message (``"sweep chunk 1 of E = 820 J"``).
+    whole_grid : bool, optional
+        The dataset covers the whole angle grid.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``maps`` itself.
+
+    Raises
+    ------
+    UnusableMapsError
+        Naming the family, its outcomes and the integrator settings.
+    """
+    numerical = [int(o) for o in NUMERICAL_FAILURES]
+    skipped = [int(o) for o in _NOT_INTEGRATED]
+    for family in Family:
+        name = f"{family.prefix}_outcome"
+        if name not in maps:
+            continue
+        outcome = np.asarray(maps[name].values)
+        integrated = outcome[~np.isin(outcome, skipped)]
+        none_physical = integrated.size > 0 and bool(np.isin(integrated, numerical).all())
+        none_succeeded = (
+            whole_grid and outcome.size > 0 and not bool((outcome == Outcome.SUCCESS).any())
+        )
+        if not (none_physical or none_succeeded):
+            continue
+        n = len(TOLERANCE_PREFIX)
+        settings = ", ".join(
+            f"{k[n:]}={v}" for k, v in maps.attrs.items() if k.startswith(TOLERANCE_PREFIX)
+        )
+        why = (
+            "every step ended in a numerical failure: the integrator settings are unusable"
+            if none_physical
+            else "no step succeeded at any angle of attack"
+        )
+        raise UnusableMapsError(
+            f"{where}: no {family.prefix} map gave a usable result ({why}; outcomes: "
+            f"{_outcome_counts(outcome)}; tolerances: {settings or 'unknown'}); "
+            "fix the config's tolerances, then run `snakemake -j2` again"
+        )
+    return maps

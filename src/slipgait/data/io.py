@@ -1,11 +1,26 @@
-"""Atomic file writes of every result: netCDF, JSON and figures.
+"""Atomic, verified file writes and reads of every result: netCDF, JSON and figures.
 
 Every result file is written under a temporary name in its own folder, flushed
 to disk (``fsync``) and then renamed onto its final name with :func:`os.replace`.
 A rename inside one file system is atomic: a reader (or a restarted workflow)
-sees either no file or the complete file, never a truncated one. A writer killed
-half-way leaves only a hidden ``.{name}.*.tmp`` file, which the next write of the
-same target removes.
+sees either no file or the complete file, never a truncated one. Beside it a
+checksum file ``.{name}.sha256`` records its size and SHA-256
+(:mod:`slipgait.data.integrity`), and every read checks it: a damaged file is named,
+removed, and rebuilt by the next workflow run.
+
+Edges of the writes:
+
+* the temporary name ``.{name}.{host}.{pid}.{random}.tmp`` is unique per writer; the
+  stale-file cleanup of a write removes only the temporary files of writers proven
+  dead (a process of this host that no longer exists, or a name of an older version
+  without a writer id), never the one of another live writer of the same output;
+  of two writers of one output the last rename wins, and each output is complete;
+* overwriting a symbolic link writes the file it points to (the link stays), and an
+  overwritten file keeps its permission bits (a new file gets ``0o644``); the owner
+  of an overwritten file becomes the writer;
+* a write that fails on a full file system raises :class:`~slipgait.data.integrity.DiskFullError`
+  naming the file (the libraries report a full disk as anything from ``PermissionError``
+  to ``RuntimeError: NetCDF: HDF error``).
 
 :func:`write_netcdf` sets the CF attributes of :mod:`slipgait.data.attrs` on every
 variable it writes (so the analyses return bare datasets), and :func:`write_json`
@@ -16,11 +31,16 @@ is the one place where NaN becomes ``null``. Provenance lives in
 from __future__ import annotations
 
 import contextlib
+import errno
+import glob
+import hashlib
 import json
 import math
 import os
+import re
+import socket
 import tempfile
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -28,12 +48,21 @@ import numpy as np
 import xarray as xr
 
 from slipgait.data.attrs import apply_cf_attrs
+from slipgait.data.integrity import (
+    DamagedFileError,
+    DiskFullError,
+    checksum_path,
+    folder_lock,
+    verify_dataset,
+    verify_file,
+)
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 __all__ = [
     "atomic_path",
+    "check_output_path",
     "nan_to_none",
     "open_dataset",
     "read_json",
@@ -43,6 +72,12 @@ __all__ = [
 ]
 
 _TMP_SUFFIX = ".tmp"
+#: Mode of a new output file (an overwritten one keeps its own).
+_NEW_MODE = 0o644
+#: Below this many free bytes a failed write is taken as a full disk.
+_LOW_SPACE = 2**20
+_BLOCK = 8 * 2**20
+_HOST = re.sub(r"[^A-Za-z0-9-]", "-", socket.gethostname()) or "host"
 
 
 def _fsync_dir(folder: Path) -> None:
@@ -58,10 +93,132 @@ def _fsync_dir(folder: Path) -> None:
         os.close(fd)
 
 
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # e.g. another user's process: alive
+        return True
+    return True
+
+
+def _writer_is_dead(target: Path, stale: Path) -> bool:
+    """Whether the temporary file ``stale`` of ``target`` belongs to no live writer."""
+    own = re.fullmatch(
+        rf"\.{re.escape(target.name)}\.([A-Za-z0-9-]+)\.([0-9]+)\.[^.]+{re.escape(_TMP_SUFFIX)}",
+        stale.name,
+    )
+    if own is None:
+        # a name without a writer id: an older version's, whose writer cannot still run
+        return True
+    host, pid = own.group(1), int(own.group(2))
+    # another host's writer cannot be checked from here: keep its file
+    return host == _HOST and pid != os.getpid() and not _pid_alive(pid)
+
+
 def _remove_stale(target: Path) -> None:
-    for stale in target.parent.glob(f".{target.name}.*{_TMP_SUFFIX}"):
+    for stale in target.parent.glob(f".{glob.escape(target.name)}.*{_TMP_SUFFIX}"):
+        if _writer_is_dead(target, stale):
+            with contextlib.suppress(FileNotFoundError):
+                stale.unlink()
+
+
+def _real_target(target: Path) -> Path:
+    """The file a write of ``target`` replaces: a symbolic link's destination."""
+    return Path(os.path.realpath(target)) if target.is_symlink() else target
+
+
+def _free_bytes(folder: Path) -> int | None:
+    try:
+        st = os.statvfs(folder)
+    except OSError:
+        return None
+    return st.f_bavail * st.f_frsize
+
+
+def _disk_full(err: BaseException, target: Path) -> DiskFullError | None:
+    """The full-disk error a failed write of ``target`` really was, if it was one."""
+    if isinstance(err, DiskFullError):
+        return err
+    if not isinstance(err, Exception):
+        return None
+    free = _free_bytes(target.parent)
+    by_errno = isinstance(err, OSError) and err.errno in (errno.ENOSPC, errno.EDQUOT)
+    if by_errno or (free is not None and free < _LOW_SPACE):
+        return DiskFullError(target, free)
+    return None
+
+
+def _sync_and_digest(path: Path) -> tuple[int, str]:
+    """fsync a written file and return its size [bytes] and SHA-256 (one read)."""
+    digest = hashlib.sha256()
+    size = 0
+    with open(path, "rb+") as handle:
+        os.fsync(handle.fileno())
+        while block := handle.read(_BLOCK):
+            digest.update(block)
+            size += len(block)
+    return size, digest.hexdigest()
+
+
+def _new_temporary(target: Path) -> Path:
+    fd, name = tempfile.mkstemp(
+        prefix=f".{target.name}.{_HOST}.{os.getpid()}.", suffix=_TMP_SUFFIX, dir=target.parent
+    )
+    os.close(fd)
+    return Path(name)
+
+
+def _write_checksum(target: Path, size: int, digest: str, mode: int) -> None:
+    """Write the checksum file of ``target`` atomically (called under the folder lock)."""
+    record = checksum_path(target)
+    _remove_stale(record)
+    tmp = _new_temporary(record)
+    try:
+        text = json.dumps({"file": target.name, "size": size, "sha256": digest})
+        tmp.write_text(text + "\n", encoding="utf-8")
+        os.chmod(tmp, mode)
+        os.replace(tmp, record)
+    except BaseException:
         with contextlib.suppress(FileNotFoundError):
-            stale.unlink()
+            tmp.unlink()
+        raise
+
+
+def check_output_path(path: str | Path) -> Path:
+    """Check, before any work, that a result can be written at ``path``.
+
+    Parameters
+    ----------
+    path : str or Path
+        Final file name (its folder may not exist yet).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    IsADirectoryError
+        If ``path`` is a folder.
+    NotADirectoryError
+        If a folder on the way to it is a file.
+    PermissionError
+        If the first existing folder on the way to it is not writable.
+    """
+    target = _real_target(Path(path))
+    if target.is_dir():
+        raise IsADirectoryError(errno.EISDIR, "an output file is a folder", str(path))
+    for folder in target.parents:
+        if folder.exists():
+            if not folder.is_dir():
+                raise NotADirectoryError(errno.ENOTDIR, "not a folder", str(folder))
+            if not os.access(folder, os.W_OK | os.X_OK):
+                raise PermissionError(errno.EACCES, "folder not writable", str(folder))
+            break
+    return Path(path)
 
 
 @contextlib.contextmanager
@@ -70,7 +227,9 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 
     The temporary file is in the folder of ``path`` (created if needed), so the
     final :func:`os.replace` is an atomic rename. On normal exit the file is
-    fsynced and renamed; on an exception it is removed and ``path`` is untouched.
+    fsynced, its checksum file written and the file renamed; on an exception it is
+    removed and ``path`` is untouched. ``path`` may be a symbolic link: the file it
+    points to is replaced and the link stays; an existing file keeps its mode.
 
     Parameters
     ----------
@@ -80,25 +239,41 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     Yields
     ------
     Path
-        Temporary file name to write to (the file exists and is empty).
+        Temporary file name to write to (the file exists and is empty; its name is
+        unique to this writer).
+
+    Raises
+    ------
+    slipgait.data.integrity.DiskFullError
+        If the write failed because the file system is full (naming ``path``).
     """
-    target = Path(path)
+    check_output_path(path)
+    target = _real_target(Path(path))
     target.parent.mkdir(parents=True, exist_ok=True)
     _remove_stale(target)
-    fd, tmp_name = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=_TMP_SUFFIX, dir=target.parent
-    )
-    os.close(fd)
-    tmp = Path(tmp_name)
+    try:
+        mode = target.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        mode = _NEW_MODE
+    try:
+        tmp = _new_temporary(target)
+    except OSError as err:
+        raise (_disk_full(err, target) or err) from None
     try:
         yield tmp
-        with open(tmp, "rb+") as handle:
-            os.fsync(handle.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, target)
-    except BaseException:
+        size, digest = _sync_and_digest(tmp)
+        os.chmod(tmp, mode)
+        with folder_lock(target.parent):
+            # checksum first: a crash between the renames leaves a file that fails its
+            # check (and is rebuilt), never an unverifiable one
+            _write_checksum(target, size, digest, mode)
+            os.replace(tmp, target)
+    except BaseException as err:
+        full = _disk_full(err, target)  # before removing the temporary file frees space
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
+        if full is not None and full is not err:
+            raise full from err
         raise
     _fsync_dir(target.parent)
 
@@ -150,8 +325,16 @@ def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Pat
     return _write_with(path, write)
 
 
-def open_dataset(path: str | Path) -> xr.Dataset:
-    """Read a netCDF file written by :func:`write_netcdf` fully into memory.
+def open_dataset(
+    path: str | Path,
+    kind: str | None = None,
+    *,
+    dims: Iterable[str] = (),
+    variables: Iterable[str] = (),
+    verify: bool = True,
+    remove_damaged: bool = True,
+) -> xr.Dataset:
+    """Read a netCDF file written by :func:`write_netcdf` fully into memory, verified.
 
     The file is closed on return (no handle stays open, so the file can be
     replaced), and no variable is decoded as a time or time span.
@@ -160,13 +343,46 @@ def open_dataset(path: str | Path) -> xr.Dataset:
     ----------
     path : str or Path
         File name.
+    kind : {"mesh", "maps", "regions", "fixed_points", "energy_study"}, optional
+        Require the dimensions and variables of this dataset of the package
+        (:func:`slipgait.data.integrity.verify_dataset`).
+    dims, variables : iterable of str, optional
+        Further required dimensions and variables.
+    verify : bool, optional
+        Check the file against its checksum file first
+        (:func:`slipgait.data.integrity.verify_file`).
+    remove_damaged : bool, optional
+        Remove a file proven damaged (and its checksum file), so that the workflow
+        rebuilds it.
 
     Returns
     -------
     xarray.Dataset
         The dataset, loaded.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no file.
+    slipgait.data.integrity.DamagedFileError
+        If the file is damaged (truncated, or its checksum differs), or cannot be read
+        as netCDF.
+    slipgait.data.integrity.DatasetContentError
+        If a required dimension or variable is missing.
     """
-    return xr.load_dataset(path, engine="netcdf4", decode_times=False, decode_timedelta=False)
+    file = Path(path)
+    if verify:
+        verify_file(file, remove=remove_damaged)
+    try:
+        ds = xr.load_dataset(file, engine="netcdf4", decode_times=False, decode_timedelta=False)
+    except FileNotFoundError:
+        raise
+    except (OSError, RuntimeError, ValueError) as err:
+        first = str(err).splitlines()[0] if str(err) else type(err).__name__
+        raise DamagedFileError(file, f"not readable as netCDF: {first}", removed=False) from None
+    if kind is not None or dims or variables:
+        verify_dataset(ds, kind, dims=dims, variables=variables, path=file)
+    return ds
 
 
 def _json_default(value: Any) -> Any:
@@ -234,20 +450,33 @@ def write_json(obj: Any, path: str | Path) -> Path:
     return _write_with(path, write)
 
 
-def read_json(path: str | Path) -> Any:
-    """Read a JSON document.
+def read_json(path: str | Path, verify: bool = True, remove_damaged: bool = True) -> Any:
+    """Read a JSON document, verified against its checksum file.
 
     Parameters
     ----------
     path : str or Path
         File name.
+    verify, remove_damaged : bool, optional
+        As for :func:`open_dataset`.
 
     Returns
     -------
     object
         The parsed document.
+
+    Raises
+    ------
+    slipgait.data.integrity.DamagedFileError
+        If the file is damaged or is not JSON.
     """
-    return json.loads(Path(path).read_text(encoding="utf-8"))
+    file = Path(path)
+    if verify:
+        verify_file(file, remove=remove_damaged)
+    try:
+        return json.loads(file.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise DamagedFileError(file, f"not readable as JSON: {err}", removed=False) from None
 
 
 def save_figure(fig: Figure, path: str | Path, dpi: float = 150.0, **kwargs: Any) -> Path:

@@ -8,34 +8,6 @@
 from slipgait.data.paths import ATLAS, ATLAS_FIGURE
 
 
-def _validate_atlas(atlas):
-    """Checks across keys, which the schema cannot express (a disk at every parameter set)."""
-    try:
-        alpha_grid(atlas["alpha"]["min"], atlas["alpha"]["max"], atlas["alpha"]["count"])
-    except ValueError as err:
-        raise _config_error("atlas.alpha", str(err)) from None
-    planes = (
-        ("k_plane", "k", atlas["k_plane"]["k"], {"energy": atlas["k_plane"]["energy"]}),
-        ("energy_plane", "energy", atlas["energy_plane"]["energy"], {"k": atlas["energy_plane"]["k"]}),
-    )
-    for key, axis, grid, held in planes:
-        if grid["count"] > 1 and not grid["max"] > grid["min"]:
-            raise _config_error(f"atlas.{key}.{axis}", "max must exceed min when count > 1")
-        for value in (grid["min"], grid["max"]):
-            try:
-                Params(**{**config["params"], **held, axis: value})
-            except ValueError as err:
-                raise _config_error(f"atlas.{key}", str(err)) from None
-
-
-def atlas_runtime(wildcards, threads, attempt):
-    # three gaits, one step per (row, angle, diameter point), plus roots and Jacobians
-    atlas = config["atlas"]
-    rows = atlas["k_plane"]["k"]["count"] + atlas["energy_plane"]["energy"]["count"]
-    steps = 3 * rows * atlas["alpha"]["count"] * atlas.get("n_grid", 401) * 1.5
-    return _minutes(steps * _STEP_SECONDS / threads, attempt)
-
-
 ATLAS_TARGETS = []
 if config.get("atlas"):
     _validate_atlas(config["atlas"])

@@ -32,7 +32,7 @@ from slipgait.maps import gait_view, step_arrays, sweep
 from slipgait.params import Params, Tolerances
 from slipgait.vocabulary import GAITS, Gait, is_success
 
-__all__ = ["OneStepTable", "gait_tables", "mesh_tables"]
+__all__ = ["OneStepTable", "gait_tables", "mesh_tables", "same_points"]
 
 _IMAGE_KEYS = ("r", "vy", "vx")
 _UNUSED_KEYS = ("step_time", "step_length", "energy_error")
@@ -262,3 +262,41 @@ def mesh_tables(
     alphas = np.asarray(alphas, dtype=np.float64)
     out = sweep(r0, vy0, alphas, params, tol)
     return {g: OneStepTable.from_sweep(out, g, alphas, r0, vy0) for g in gaits}
+
+
+def same_points(
+    ds: xr.Dataset, ref: xr.Dataset, name: str, ref_name: str
+) -> tuple[NDArray, NDArray]:
+    """The points of ``ref``, after checking that ``ds`` is tabulated on the same points.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dataset on the dimension ``point`` (e.g. maps or regions).
+    ref : xarray.Dataset
+        The dataset whose points count (e.g. the mesh or the maps), with ``r`` and ``vy``.
+    name, ref_name : str
+        How the messages call ``ds`` and ``ref`` (``"maps"``, ``"mesh"``).
+
+    Returns
+    -------
+    r, vy : numpy.ndarray
+        The points of ``ref`` [m, m/s], shape (n_point,).
+
+    Raises
+    ------
+    ValueError
+        If the numbers of points differ, or a point coordinate ``r`` or ``vy`` that ``ds``
+        holds differs from ``ref``'s by more than 1e-12.
+    """
+    n_point = ref.sizes.get("point", -1)
+    if ds.sizes.get("point") != n_point:
+        raise ValueError(
+            f"{name} has {ds.sizes.get('point')} points but the {ref_name} has {n_point}"
+        )
+    r = np.asarray(ref["r"].values, dtype=np.float64)
+    vy = np.asarray(ref["vy"].values, dtype=np.float64)
+    for coord, values in (("r", r), ("vy", vy)):
+        if coord in ds.variables and not np.allclose(ds[coord].values, values, rtol=0, atol=1e-12):
+            raise ValueError(f"{name} point coordinate {coord!r} does not match the {ref_name}")
+    return r, vy

@@ -101,28 +101,40 @@ def step_floor(t):
 
 
 @njit(cache=True)
+def explicit_rk_step(a, b, chart, h, y, p, K, y_new, f_new, ytmp):
+    """One step of the explicit Runge-Kutta tableau ``(a, b)`` of size ``h`` [s] from ``y``.
+
+    ``K[0]`` holds ``f(y)``. Fills the stages ``K[1..s-1]`` (``s = len(b)``), the
+    solution ``y_new`` and ``f_new = f(y_new)``, also stored as ``K[s]`` (first
+    same as last). Both methods' steps are this one with their own tableau.
+    """
+    n = y.shape[0]
+    n_stages = b.shape[0]
+    for s in range(1, n_stages):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += a[s, j] * K[j, i]
+            ytmp[i] = y[i] + h * acc
+        chart_rhs(chart, ytmp, p, K[s])
+    for i in range(n):
+        acc = 0.0
+        for j in range(n_stages):
+            acc += b[j] * K[j, i]
+        y_new[i] = y[i] + h * acc
+    chart_rhs(chart, y_new, p, f_new)
+    for i in range(n):
+        K[n_stages, i] = f_new[i]
+
+
+@njit(cache=True)
 def rk_step(chart, h, y, p, K, y_new, f_new, ytmp):
     """One DOP853 step of size ``h`` [s] from ``y`` (with ``K[0] = f(y)``).
 
     Fills the stages ``K[1..11]``, the 8th-order solution ``y_new``, and
     ``f_new = f(y_new)``, which is also stored as ``K[12]`` (first same as last).
     """
-    n = y.shape[0]
-    for s in range(1, N_STAGES):
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += RK_A[s, j] * K[j, i]
-            ytmp[i] = y[i] + h * acc
-        chart_rhs(chart, ytmp, p, K[s])
-    for i in range(n):
-        acc = 0.0
-        for j in range(N_STAGES):
-            acc += RK_B[j] * K[j, i]
-        y_new[i] = y[i] + h * acc
-    chart_rhs(chart, y_new, p, f_new)
-    for i in range(n):
-        K[N_STAGES, i] = f_new[i]
+    explicit_rk_step(RK_A, RK_B, chart, h, y, p, K, y_new, f_new, ytmp)
 
 
 @njit(cache=True)
@@ -156,23 +168,28 @@ def error_norm(h, y, y_new, K, rtol, atol, scale):
 
 
 @njit(cache=True)
-def rejection_factor(err):
-    """Factor on the step size after a rejected step of error ``err`` (>= 1, inf or NaN)."""
+def rejection_factor(err, exponent):
+    """Factor on the step size after a rejected step of error ``err`` (>= 1, inf or NaN).
+
+    ``exponent`` is -1 / (order of the method's error estimator + 1)
+    (:data:`ERROR_EXPONENT` for DOP853).
+    """
     if err != err:
         return MIN_FACTOR
-    return max(MIN_FACTOR, SAFETY * err**ERROR_EXPONENT)
+    return max(MIN_FACTOR, SAFETY * err**exponent)
 
 
 @njit(cache=True)
-def acceptance_factor(err, after_rejection):
+def acceptance_factor(err, after_rejection, exponent):
     """Factor on the step size after an accepted step of error ``err`` (< 1).
 
-    No growth right after a rejection (Hairer's rule against oscillating steps).
+    ``exponent`` as in :func:`rejection_factor`. No growth right after a
+    rejection (Hairer's rule against oscillating steps; SciPy's RK45 does the same).
     """
     if err == 0.0:
         factor = MAX_FACTOR
     else:
-        factor = min(MAX_FACTOR, SAFETY * err**ERROR_EXPONENT)
+        factor = min(MAX_FACTOR, SAFETY * err**exponent)
     if after_rejection:
         factor = min(1.0, factor)
     return factor

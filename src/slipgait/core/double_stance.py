@@ -12,6 +12,10 @@ from numba import njit
 
 from .layout import P_FEET_DISTANCE, P_GRAVITY, P_MASS, P_REST_LENGTH, P_STIFFNESS
 
+# The state is in the same polar coordinates about the front foot as single stance's,
+# so its Cartesian form is the same function.
+from .single_stance import to_cartesian as to_cartesian
+
 HALF_PI = 0.5 * np.pi
 
 # guard indices
@@ -99,15 +103,3 @@ def energy(u, p):
     kinetic = 0.5 * m * (rdot * rdot + r * r * thetadot * thetadot)
     potential = m * p[P_GRAVITY] * r * np.sin(theta) + 0.5 * k * (front * front + back * back)
     return kinetic + potential
-
-
-@njit(cache=True)
-def to_cartesian(u, p, out):
-    """Position relative to the front foot and velocity: ``out = (x, y, vx, vy)`` [m, m/s]."""
-    r, theta, rdot, thetadot = u[0], u[1], u[2], u[3]
-    s = np.sin(theta)
-    c = np.cos(theta)
-    out[0] = -r * c
-    out[1] = r * s
-    out[2] = -rdot * c + r * thetadot * s
-    out[3] = rdot * s + r * thetadot * c

@@ -47,16 +47,16 @@ def method_error_norm(method, h, y, y_new, K, rtol, atol, scale):
 def method_rejection_factor(method, err):
     """Factor on the step size after a rejected step of ``method``."""
     if method == METHOD_RK45:
-        return rk45.rk45_rejection_factor(err)
-    return dop853.rejection_factor(err)
+        return dop853.rejection_factor(err, rk45.ERROR_EXPONENT)
+    return dop853.rejection_factor(err, dop853.ERROR_EXPONENT)
 
 
 @njit(cache=True)
 def method_acceptance_factor(method, err, after_rejection):
     """Factor on the step size after an accepted step of ``method``."""
     if method == METHOD_RK45:
-        return rk45.rk45_acceptance_factor(err, after_rejection)
-    return dop853.acceptance_factor(err, after_rejection)
+        return dop853.acceptance_factor(err, after_rejection, rk45.ERROR_EXPONENT)
+    return dop853.acceptance_factor(err, after_rejection, dop853.ERROR_EXPONENT)
 
 
 @njit(cache=True)

@@ -6,7 +6,8 @@ differently follow SciPy's ``solve_ivp(method="RK45")``, so that the package
 can be tested against it: the error of a step is the RMS norm of ``h * sum_j
 E[j] K[j]`` scaled by ``atol + rtol * max(|y|, |y_new|)`` (ode45 takes the max
 norm against ``rtol`` with the threshold ``atol / rtol``), the next step is
-scaled by ``SAFETY * err**(-1/5)`` within [MIN_FACTOR, MAX_FACTOR] with no
+scaled by ``SAFETY * err**(-1/5)`` within [MIN_FACTOR, MAX_FACTOR] (DOP853's controller,
+:func:`slipgait.core.dop853.acceptance_factor`, with this exponent) with no
 growth right after a rejection, and the first step comes from the same
 heuristic as DOP853's (:func:`slipgait.core.dop853.initial_step`, exponent
 1/5; ode45 has its own).
@@ -32,8 +33,7 @@ import numpy as np
 from numba import njit
 
 from . import rk45_tableau as tableau
-from .charts import chart_rhs
-from .dop853 import MAX_FACTOR, MIN_FACTOR, SAFETY
+from .dop853 import explicit_rk_step
 
 N_STAGES = tableau.N_STAGES
 N_STAGES_EXTENDED = tableau.N_STAGES_EXTENDED
@@ -57,22 +57,7 @@ def rk45_step(chart, h, y, p, K, y_new, f_new, ytmp):
     Fills the stages ``K[1..5]``, the 5th-order solution ``y_new``, and
     ``f_new = f(y_new)``, which is also stored as ``K[6]`` (first same as last).
     """
-    n = y.shape[0]
-    for s in range(1, N_STAGES):
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += RK45_A[s, j] * K[j, i]
-            ytmp[i] = y[i] + h * acc
-        chart_rhs(chart, ytmp, p, K[s])
-    for i in range(n):
-        acc = 0.0
-        for j in range(N_STAGES):
-            acc += RK45_B[j] * K[j, i]
-        y_new[i] = y[i] + h * acc
-    chart_rhs(chart, y_new, p, f_new)
-    for i in range(n):
-        K[N_STAGES, i] = f_new[i]
+    explicit_rk_step(RK45_A, RK45_B, chart, h, y, p, K, y_new, f_new, ytmp)
 
 
 @njit(cache=True)
@@ -95,29 +80,6 @@ def rk45_error_norm(h, y, y_new, K, rtol, atol, scale):
         q = h * acc / scale[i]
         total += q * q
     return np.sqrt(total / n)
-
-
-@njit(cache=True)
-def rk45_rejection_factor(err):
-    """Factor on the step size after a rejected step of error ``err`` (>= 1, inf or NaN)."""
-    if err != err:
-        return MIN_FACTOR
-    return max(MIN_FACTOR, SAFETY * err**ERROR_EXPONENT)
-
-
-@njit(cache=True)
-def rk45_acceptance_factor(err, after_rejection):
-    """Factor on the step size after an accepted step of error ``err`` (< 1).
-
-    No growth right after a rejection, as in SciPy's RK45.
-    """
-    if err == 0.0:
-        factor = MAX_FACTOR
-    else:
-        factor = min(MAX_FACTOR, SAFETY * err**ERROR_EXPONENT)
-    if after_rejection:
-        factor = min(1.0, factor)
-    return factor
 
 
 @njit(cache=True)

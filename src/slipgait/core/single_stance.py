@@ -44,6 +44,21 @@ def rhs(u, p, out):
 
 
 @njit(cache=True)
+def swing_clearance(r, theta, p):
+    """Height of the body above the swing foot's touchdown height [m], the guard SWING_TOUCHDOWN.
+
+    ``r sin(theta) - r0 sin(alpha)``; the angle sweeps evaluate it on recorded steps too.
+    """
+    return r * np.sin(theta) - p[P_REST_LENGTH] * p[P_SIN_ALPHA]
+
+
+@njit(cache=True)
+def vertical_speed(r, theta, rdot, thetadot):
+    """Vertical speed of the body [m/s]: the rate of the guards GROUND and SWING_TOUCHDOWN."""
+    return rdot * np.sin(theta) + r * thetadot * np.cos(theta)
+
+
+@njit(cache=True)
 def guards(u, p, out):
     """Evaluate every single stance guard at ``u`` into ``out`` [m, rad, m/s]."""
     r, theta, rdot, thetadot = u[0], u[1], u[2], u[3]
@@ -53,7 +68,7 @@ def guards(u, p, out):
     out[SECTION] = theta - HALF_PI
     out[GROUND] = r * s
     out[BACKWARDS] = -rdot * c + r * thetadot * s
-    out[SWING_TOUCHDOWN] = r * s - p[P_REST_LENGTH] * p[P_SIN_ALPHA]
+    out[SWING_TOUCHDOWN] = swing_clearance(r, theta, p)
 
 
 @njit(cache=True)
@@ -62,7 +77,7 @@ def guard_rates(u, f, p, out):
     r, theta, rdot, thetadot = u[0], u[1], u[2], u[3]
     s = np.sin(theta)
     c = np.cos(theta)
-    height_rate = rdot * s + r * thetadot * c
+    height_rate = vertical_speed(r, theta, rdot, thetadot)
     out[LIFTOFF] = rdot
     out[SECTION] = thetadot
     out[GROUND] = height_rate

@@ -20,8 +20,6 @@ from .layout import (
     N_SAMPLE,
     OUT_R,
     OUT_VY,
-    P_REST_LENGTH,
-    P_SIN_ALPHA,
     T_EVENTS,
 )
 from .one_step import (
@@ -109,14 +107,13 @@ def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td, step_ends):
     root finder as the integrator's event location, applied to the stored dense
     output; returns (found, time of touchdown [s]).
     """
-    height = p[P_REST_LENGTH] * p[P_SIN_ALPHA]
     y_old = np.empty(N_STATE)
     F = np.empty((N_DENSE, N_STATE))
     ytmp = np.empty(N_STATE)
     gtmp = np.empty(single_stance.N_GUARDS)
     for k in range(n_seg):
         t_old, h = load_segment(segments[k], y_old, F)
-        g_lo = y_old[0] * np.sin(y_old[1]) - height
+        g_lo = single_stance.swing_clearance(y_old[0], y_old[1], p)
         if k + 1 < n_seg:
             # the next step starts where this one ends
             r_hi = segments[k + 1, SEGMENT_Y_OLD]
@@ -130,10 +127,10 @@ def find_swing_touchdown(segments, n_seg, t_end, u_end, p, u_td, step_ends):
             rd_hi = u_end[2]
             thd_hi = u_end[3]
             frac_hi = min(max((t_end - t_old) / h, 0.0), 1.0)
-        g_hi = r_hi * np.sin(th_hi) - height
+        g_hi = single_stance.swing_clearance(r_hi, th_hi, p)
         # rate of the guard (the body's vertical speed) depends on the state only
-        rate_lo = y_old[2] * np.sin(y_old[1]) + y_old[0] * y_old[3] * np.cos(y_old[1])
-        rate_hi = rd_hi * np.sin(th_hi) + r_hi * thd_hi * np.cos(th_hi)
+        rate_lo = single_stance.vertical_speed(y_old[0], y_old[1], y_old[2], y_old[3])
+        rate_hi = single_stance.vertical_speed(r_hi, th_hi, rd_hi, thd_hi)
         xtol = fraction_tolerance(h)
         frac = crossing_in_step(
             CHART_SINGLE_STANCE,

@@ -103,6 +103,21 @@ def _mark_paper(ax: Axes, axis: str) -> None:
         )
 
 
+def _plane_panels(
+    ds: xr.Dataset, variable: str, height: float
+) -> tuple[Figure, NDArray, list[str]]:
+    """A figure with one panel per plane of ``ds`` that holds ``variable``, side by side.
+
+    ``variable`` is a key of :func:`slice_variables` (e.g. ``"stable_width"``); ``height``
+    is the figure's height [inch]. Returns the figure, its axes and the planes present.
+    """
+    axes_present = [a for a in ATLAS_AXES if slice_variables(a)[variable] in ds]
+    n = max(len(axes_present), 1)
+    fig = Figure(figsize=(5.2 * n, height))
+    axs = np.atleast_1d(fig.subplots(1, n, squeeze=False)[0])
+    return fig, axs, axes_present
+
+
 def plot_atlas(ds: xr.Dataset) -> Figure:
     """The stability diagrams of both planes of an atlas, side by side.
 
@@ -115,9 +130,7 @@ def plot_atlas(ds: xr.Dataset) -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    axes_present = [a for a in ATLAS_AXES if slice_variables(a)["stable_width"] in ds]
-    fig = Figure(figsize=(5.2 * max(len(axes_present), 1), 4.8))
-    axs = np.atleast_1d(fig.subplots(1, max(len(axes_present), 1), squeeze=False)[0])
+    fig, axs, axes_present = _plane_panels(ds, "stable_width", 4.8)
     handles: list[Patch] = []
     for ax, axis in zip(axs, axes_present, strict=False):
         handles = plot_atlas_plane(ax, ds, axis)
@@ -150,9 +163,7 @@ def plot_spectral_margins(ds: xr.Dataset) -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    axes_present = [a for a in ATLAS_AXES if slice_variables(a)["spectral_radius"] in ds]
-    fig = Figure(figsize=(5.2 * max(len(axes_present), 1), 3.8))
-    axs = np.atleast_1d(fig.subplots(1, max(len(axes_present), 1), squeeze=False)[0])
+    fig, axs, axes_present = _plane_panels(ds, "spectral_radius", 3.8)
     for ax, axis in zip(axs, axes_present, strict=False):
         scale, xlabel = _AXIS_UNITS[axis]
         rho = ds[slice_variables(axis)["spectral_radius"]]

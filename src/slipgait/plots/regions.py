@@ -78,6 +78,17 @@ def _triangle_mean(tri: Triangulation, values: np.ndarray) -> np.ndarray:
     return np.asarray(values, dtype=np.float64)[tri.triangles].mean(axis=1)
 
 
+def _masked_faces(ax: Axes, tri: Triangulation, face: np.ndarray, mask: np.ndarray, **kw):
+    """Colour the triangles by ``face``, leaving out the masked ones; returns the artist.
+
+    The mask is cleared afterwards: the triangulation is shared by the contours.
+    """
+    tri.set_mask(mask)
+    im = ax.tripcolor(tri, facecolors=face, **kw)
+    tri.set_mask(None)
+    return im
+
+
 def _frame(ax: Axes, params: Params, show_vy0: bool = False) -> None:
     """Disk boundary, r = r0 line, axis labels and limits."""
     t = np.linspace(0.0, 2.0 * np.pi, 721)
@@ -168,9 +179,7 @@ def finite_stability_figure(
     for ax, gait in zip(axes, PANEL_GAITS, strict=True):
         steps = _field(regions, "steps", gait)
         face = _triangle_mean(tri, steps)
-        tri.set_mask(face < 0.5)
-        im = ax.tripcolor(tri, facecolors=face, cmap=cmap, norm=norm, shading="flat")
-        tri.set_mask(None)
+        im = _masked_faces(ax, tri, face, face < 0.5, cmap=cmap, norm=norm, shading="flat")
         _cap_contour(ax, tri, steps, cap, colors=LINE_COLORS["cap"], linewidths=1.0)
         _frame(ax, params)
         reached = steps >= 1
@@ -228,11 +237,15 @@ def viability_figure(
     for ax, gait in zip(axes, PANEL_GAITS, strict=True):
         width = _field(regions, "viability", gait)
         face = _triangle_mean(tri, width)
-        tri.set_mask(~np.isfinite(face))
-        im = ax.tripcolor(
-            tri, facecolors=np.nan_to_num(face), cmap=VIABILITY_CMAP, vmin=0.0, vmax=_VIABILITY_MAX
+        im = _masked_faces(
+            ax,
+            tri,
+            np.nan_to_num(face),
+            ~np.isfinite(face),
+            cmap=VIABILITY_CMAP,
+            vmin=0.0,
+            vmax=_VIABILITY_MAX,
         )
-        tri.set_mask(None)
         _v2_contour(ax, tri, width, colors=LINE_COLORS["boundary"], linewidths=1.0)
         _frame(ax, params)
         ax.set_title(f"{gait_title(gait)}: widest window {np.nanmax(width, initial=0):.1f}°")
@@ -271,9 +284,9 @@ def one_step_to_stable_figure(
     for ax, gait in zip(axes, PANEL_GAITS, strict=True):
         alpha = _field(regions, "alpha_to_stable", gait)
         face = _triangle_mean(tri, alpha)
-        tri.set_mask(~np.isfinite(face))
-        im = ax.tripcolor(tri, facecolors=np.nan_to_num(face), cmap=ANGLE_CMAP, vmin=lo, vmax=hi)
-        tri.set_mask(None)
+        im = _masked_faces(
+            ax, tri, np.nan_to_num(face), ~np.isfinite(face), cmap=ANGLE_CMAP, vmin=lo, vmax=hi
+        )
         viability = _field(regions, "viability", gait)
         _v2_contour(ax, tri, viability, colors=LINE_COLORS["boundary"], linewidths=1.0)
         _frame(ax, params, show_vy0=True)
@@ -311,9 +324,7 @@ def _transition_panel(
     corner = alpha[tri.triangles]
     n_finite = np.isfinite(corner).sum(axis=1)
     face = np.where(n_finite > 0, np.nansum(corner, axis=1) / np.maximum(n_finite, 1), lo)
-    tri.set_mask(n_finite < 2)
-    sc = ax.tripcolor(tri, facecolors=face, cmap=ANGLE_CMAP, vmin=lo, vmax=hi)
-    tri.set_mask(None)
+    sc = _masked_faces(ax, tri, face, n_finite < 2, cmap=ANGLE_CMAP, vmin=lo, vmax=hi)
     ax.set_title(f"{pair_title(pair)}: {int(np.isfinite(alpha).sum())} start points")
     ax.legend(
         handles=[

@@ -9,7 +9,7 @@ import numpy as np
 import xarray as xr
 
 from slipgait.analyses.energy_study.sizes import cap_of, check_labels
-from slipgait.analyses.table import OneStepTable
+from slipgait.analyses.table import OneStepTable, same_points
 from slipgait.analyses.terms import at_cap
 from slipgait.maps import constant_alpha_steps, numba_threads
 from slipgait.params import Params, Tolerances
@@ -86,20 +86,6 @@ def angle_range(intervals: Sequence[tuple[float, float]]) -> tuple[float, float,
     return float(lo.min()), float(hi.max()), float(np.sum(hi - lo))
 
 
-def _check_plateau_inputs(regions: xr.Dataset, maps: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
-    """The maps' point coordinates (r [m], vy [m/s]) after checking they are the regions'."""
-    n_point = maps.sizes.get("point")
-    if regions.sizes.get("point") != n_point:
-        raise ValueError(
-            f"regions has {regions.sizes.get('point')} points but the maps have {n_point}"
-        )
-    r = np.asarray(maps["r"].values, dtype=np.float64)
-    vy = np.asarray(maps["vy"].values, dtype=np.float64)
-    if "r" in regions.variables and not np.allclose(regions["r"].values, r, rtol=0, atol=1e-12):
-        raise ValueError("regions point coordinate 'r' does not match the maps")
-    return r, vy
-
-
 def _plateau_at(gait, r, vy, alpha, candidates, cap, params, tol, first_batch) -> bool:
     """True if one of the candidate vertices (most nearly fixed first) reaches the cap."""
     start, size = 0, int(first_batch)
@@ -158,7 +144,7 @@ def plateau_angles(
     if int(first_batch) < 1:
         raise ValueError(f"first_batch must be a positive integer, got {first_batch!r}")
     cap = cap_of(regions, max_steps)
-    r, vy = _check_plateau_inputs(regions, maps)
+    r, vy = same_points(regions, maps, "regions", "maps")
     alphas = np.asarray(maps["alpha"].values, dtype=np.float64)
     rh, vyh = (np.asarray(v, dtype=np.float64) for v in params.to_hat(r, vy))
     flags = np.zeros((len(GAITS), alphas.size), dtype=bool)

@@ -49,7 +49,10 @@ from slipgait.analyses.fixed_points.dataset import fixed_points_dataset
 from slipgait.analyses.fixed_points.jacobian import (
     JACOBIAN_STEP,
     JACOBIAN_TOL,
+    eigenvalue_pairs,
+    eigenvalues_by_modulus,
     map_jacobian,
+    spectral_radius,
     stereo_jacobians,
 )
 from slipgait.analyses.fixed_points.orbits import Orbit, OrbitSearch, orbit_search, search_orbits
@@ -73,6 +76,8 @@ __all__ = [
     "Orbit",
     "OrbitSearch",
     "StableRange",
+    "eigenvalue_pairs",
+    "eigenvalues_by_modulus",
     "find_fixed_points",
     "fixed_point_at_radius",
     "fixed_point_curves",
@@ -80,6 +85,7 @@ __all__ = [
     "map_jacobian",
     "orbit_search",
     "search_orbits",
+    "spectral_radius",
     "section_from_stereo",
     "stereo_from_section",
     "stereo_jacobians",

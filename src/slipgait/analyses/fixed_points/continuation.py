@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
-from slipgait.analyses.fixed_points.jacobian import JACOBIAN_TOL
+from slipgait.analyses.fixed_points.jacobian import JACOBIAN_TOL, spectral_radius
 from slipgait.analyses.fixed_points.roots import (
     FixedPoint,
     diameter_grid,
@@ -126,7 +126,7 @@ class FixedPointCurves:
 
     def spectral_radius(self) -> NDArray:
         """rho (gait, branch, alpha) [-]."""
-        return np.max(np.abs(self.eigenvalues), axis=-1)
+        return spectral_radius(self.eigenvalues)
 
     def summary(self) -> dict:
         """Self-stable ranges and the smallest spectral radius per gait (NaN where none)."""

@@ -22,7 +22,15 @@ from slipgait.maps import step_arrays
 from slipgait.params import Params, Tolerances, check_alpha_deg, check_gait
 from slipgait.vocabulary import is_success
 
-__all__ = ["JACOBIAN_STEP", "JACOBIAN_TOL", "map_jacobian", "stereo_jacobians"]
+__all__ = [
+    "JACOBIAN_STEP",
+    "JACOBIAN_TOL",
+    "eigenvalue_pairs",
+    "eigenvalues_by_modulus",
+    "map_jacobian",
+    "spectral_radius",
+    "stereo_jacobians",
+]
 
 #: Finite-difference step of the Jacobian, relative to the disk radius L [-].
 JACOBIAN_STEP = 1e-5
@@ -30,21 +38,76 @@ JACOBIAN_STEP = 1e-5
 JACOBIAN_TOL = Tolerances(rtol=1e-12, atol=1e-14)
 
 
-def _perturbed_steps(gait, r, vy, alpha, params, tol, hh):
-    """Steps from the point and from +-h, +-2h in u and in w; images in (u, w) (NaN: failed).
+def spectral_radius(eigenvalues: NDArray) -> NDArray:
+    """Largest eigenvalue modulus [-] along the last axis (NaN if an eigenvalue is unknown).
 
-    Row 0 is the point itself, rows 1-4 the offsets -2h, -h, +h, +2h in u, rows 5-8 in w.
+    Parameters
+    ----------
+    eigenvalues : numpy.ndarray
+        Eigenvalues (complex), the last axis over the eigenvalues of one map.
+
+    Returns
+    -------
+    numpy.ndarray
+        The spectral radius, the shape of ``eigenvalues`` without its last axis.
     """
-    u0, w0 = (float(x) for x in stereo_from_section(params, r, vy))
+    return np.max(np.abs(eigenvalues), axis=-1)
+
+
+def eigenvalues_by_modulus(matrix: NDArray) -> NDArray:
+    """Eigenvalues (complex) of a square matrix, largest modulus first; NaN if it is not finite.
+
+    Parameters
+    ----------
+    matrix : numpy.ndarray
+        The Jacobian of a map, shape (n, n).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (n,), complex; all NaN if ``matrix`` holds NaN or infinities.
+    """
+    if not np.all(np.isfinite(matrix)):
+        return np.full(matrix.shape[0], np.nan + 0j)
+    eig = np.linalg.eigvals(matrix)
+    return eig[np.argsort(-np.abs(eig), kind="stable")].astype(complex)
+
+
+def eigenvalue_pairs(eigenvalues: NDArray) -> list[list[float]]:
+    """Eigenvalues as ``[re, im]`` pairs of floats, for JSON records.
+
+    Parameters
+    ----------
+    eigenvalues : numpy.ndarray
+        Eigenvalues (complex) of one map, shape (n,).
+
+    Returns
+    -------
+    list of [float, float]
+        Real and imaginary part of each, in order.
+    """
+    return [[float(e.real), float(e.imag)] for e in eigenvalues]
+
+
+def _perturbed_steps(gait, r, vy, alpha, params, tol, hh):
+    """Steps from each point and from +-h, +-2h about it in u and in w, in one step call.
+
+    ``r``, ``vy`` and ``alpha`` are arrays of shape (k,). Returns the step results (the 9 k
+    steps, point by point), ``ok`` (k, 9) and the images in (u, w) (k, 9, 2; NaN: failed).
+    Row 0 of a point is the point itself, rows 1-4 the offsets -2h, -h, +h, +2h in u, rows 5-8
+    in w.
+    """
+    u0, w0 = (np.asarray(x, dtype=np.float64) for x in stereo_from_section(params, r, vy))
     offsets = np.array([-2.0, -1.0, 1.0, 2.0]) * hh
-    us = np.concatenate([[u0], u0 + offsets, np.full(4, u0)])
-    ws = np.concatenate([[w0], np.full(4, w0), w0 + offsets])
-    rs, vys = section_from_stereo(params, us, ws)
-    res = step_arrays(gait, rs, vys, np.full(us.size, alpha), params, tol)
+    k = r.size
+    us = np.concatenate([u0[:, None], u0[:, None] + offsets, np.repeat(u0[:, None], 4, 1)], 1)
+    ws = np.concatenate([w0[:, None], np.repeat(w0[:, None], 4, 1), w0[:, None] + offsets], 1)
+    rs, vys = section_from_stereo(params, us.ravel(), ws.ravel())
+    res = step_arrays(gait, rs, vys, np.repeat(alpha, 9), params, tol)
     ok = is_success(res["outcome"]) & np.isfinite(res["r"]) & np.isfinite(res["vy"])
     img = np.stack(stereo_from_section(params, res["r"], res["vy"]), axis=1)
     img[~ok] = np.nan
-    return res, ok, img
+    return res, ok.reshape(k, 9), img.reshape(k, 9, 2)
 
 
 def _stereo_jacobian(ok: NDArray, img: NDArray, hh: float) -> NDArray:
@@ -107,19 +170,8 @@ def stereo_jacobians(
     for a in np.unique(alpha):
         check_alpha_deg(float(a))
     hh = float(h) * params.L
-    u0, w0 = (np.asarray(x, dtype=np.float64) for x in stereo_from_section(params, r, vy))
-    # rows as in _perturbed_steps: the point, then -2h, -h, +h, +2h in u, then in w
-    offsets = np.array([-2.0, -1.0, 1.0, 2.0]) * hh
-    k = r.size
-    us = np.concatenate([u0[:, None], u0[:, None] + offsets, np.repeat(u0[:, None], 4, 1)], 1)
-    ws = np.concatenate([w0[:, None], np.repeat(w0[:, None], 4, 1), w0[:, None] + offsets], 1)
-    rs, vys = section_from_stereo(params, us.ravel(), ws.ravel())
-    res = step_arrays(gait, rs, vys, np.repeat(alpha, 9), params, tol)
-    ok = is_success(res["outcome"]) & np.isfinite(res["r"]) & np.isfinite(res["vy"])
-    img = np.stack(stereo_from_section(params, res["r"], res["vy"]), axis=1)
-    img[~ok] = np.nan
-    ok, img = ok.reshape(k, 9), img.reshape(k, 9, 2)
-    return np.stack([_stereo_jacobian(ok[i], img[i], hh) for i in range(k)])
+    _, ok, img = _perturbed_steps(gait, r, vy, alpha, params, tol, hh)
+    return np.stack([_stereo_jacobian(ok[i], img[i], hh) for i in range(r.size)])
 
 
 def map_jacobian(
@@ -163,12 +215,13 @@ def map_jacobian(
     gait = check_gait(gait)
     alpha = check_alpha_deg(alpha_deg)
     hh = float(h) * params.L
-    res, ok, img = _perturbed_steps(gait, r, vy, alpha, params, tol, hh)
+    point = np.array([r], dtype=np.float64), np.array([vy], dtype=np.float64)
+    res, ok, img = _perturbed_steps(gait, *point, np.array([alpha]), params, tol, hh)
+    ok, img = ok[0], img[0]
     j_st = _stereo_jacobian(ok, img, hh)
     if not np.all(np.isfinite(j_st)):
         return np.full((2, 2), np.nan), np.full(2, np.nan + 0j)
-    eig = np.linalg.eigvals(j_st)
-    eig = eig[np.argsort(-np.abs(eig), kind="stable")]
+    eig = eigenvalues_by_modulus(j_st)
     # chain rule back to (r, vy): J = T_out^-1 J_st T_in
     t_in = stereo_derivative(params, r, vy)
     if ok[0]:
@@ -180,4 +233,4 @@ def map_jacobian(
             jac = np.linalg.solve(t_out, j_st @ t_in)
         else:
             jac = np.full((2, 2), np.nan)
-    return jac, eig.astype(complex)
+    return jac, eig

@@ -43,7 +43,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from slipgait.analyses.fixed_points.chart import section_from_stereo, stereo_from_section
-from slipgait.analyses.fixed_points.jacobian import JACOBIAN_TOL, stereo_jacobians
+from slipgait.analyses.fixed_points.jacobian import (
+    JACOBIAN_TOL,
+    eigenvalue_pairs,
+    eigenvalues_by_modulus,
+    spectral_radius,
+    stereo_jacobians,
+)
 from slipgait.maps import step_arrays
 from slipgait.params import Params, Tolerances, check_alpha_deg, check_gait
 from slipgait.vocabulary import GAITS, is_success
@@ -132,7 +138,7 @@ class Orbit:
     @property
     def spectral_radius(self) -> float:
         """Largest eigenvalue modulus [-] (NaN if unknown)."""
-        return float(np.max(np.abs(self.eigenvalues)))
+        return float(spectral_radius(self.eigenvalues))
 
     def as_dict(self) -> dict:
         """Plain dict (numbers, strings, lists); eigenvalues as [re, im] pairs."""
@@ -145,7 +151,7 @@ class Orbit:
             "vy": list(self.vy),
             "on_diameter": bool(self.on_diameter),
             "residual": self.residual,
-            "eigenvalues": [[float(e.real), float(e.imag)] for e in self.eigenvalues],
+            "eigenvalues": eigenvalue_pairs(self.eigenvalues),
             "spectral_radius": self.spectral_radius,
             "stable": bool(self.stable),
             "n_starts": self.n_starts,
@@ -360,14 +366,10 @@ def _make_orbits(gait, found, period, params, tol) -> list[Orbit]:
         monodromy = np.eye(2)
         for k in range(period):
             monodromy = jac[i, k] @ monodromy
-        if np.all(np.isfinite(monodromy)):
-            eig = np.linalg.eigvals(monodromy)
-            eig = eig[np.argsort(-np.abs(eig), kind="stable")].astype(complex)
-        else:
-            eig = np.full(2, np.nan + 0j)
+        eig = eigenvalues_by_modulus(monodromy)
         on_diameter = bool(np.all(np.abs(o[:, 1]) < SYMMETRIC_TOL))
         kind = "period-2" if period == 2 else ("symmetric" if on_diameter else "asymmetric")
-        rho = float(np.max(np.abs(eig)))
+        rho = float(spectral_radius(eig))
         out.append(
             Orbit(
                 gait=gait,

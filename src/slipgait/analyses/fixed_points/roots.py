@@ -18,7 +18,12 @@ from numpy.typing import NDArray
 from scipy.optimize import brentq
 
 from slipgait.analyses.fixed_points.chart import section_from_stereo
-from slipgait.analyses.fixed_points.jacobian import JACOBIAN_TOL, map_jacobian
+from slipgait.analyses.fixed_points.jacobian import (
+    JACOBIAN_TOL,
+    eigenvalue_pairs,
+    map_jacobian,
+    spectral_radius,
+)
 from slipgait.analyses.search import angle_to_vy_zero
 from slipgait.maps import step, step_arrays
 from slipgait.params import Params, Tolerances, check_alpha_deg, check_gait
@@ -86,7 +91,7 @@ class FixedPoint:
     @property
     def spectral_radius(self) -> float:
         """Largest eigenvalue modulus [-] (NaN if unknown)."""
-        return float(np.max(np.abs(self.eigenvalues)))
+        return float(spectral_radius(self.eigenvalues))
 
     def as_dict(self) -> dict:
         """Plain dict (numbers and lists); eigenvalues as [re, im] pairs."""
@@ -97,7 +102,7 @@ class FixedPoint:
             "vy": self.vy,
             "vx": self.vx,
             "residual": self.residual,
-            "eigenvalues": [[float(e.real), float(e.imag)] for e in self.eigenvalues],
+            "eigenvalues": eigenvalue_pairs(self.eigenvalues),
             "spectral_radius": self.spectral_radius,
             "stable": bool(self.stable),
             "jacobian": [[float(x) for x in row] for row in self.jacobian],
@@ -160,7 +165,7 @@ def make_fixed_point(
     if not res.ok or abs(res.r - r_star) > FIXED_POINT_R_TOL:
         return None
     jac, eig = map_jacobian(gait, r_star, 0.0, alpha, params, jac_tol)
-    rho = float(np.max(np.abs(eig)))
+    rho = float(spectral_radius(eig))
     return FixedPoint(
         gait=gait,
         alpha=float(alpha),

@@ -15,7 +15,7 @@ from slipgait.analyses.regions.transitions import (
     check_transitions_directly,
     transition_angles,
 )
-from slipgait.analyses.table import OneStepTable
+from slipgait.analyses.table import OneStepTable, same_points
 from slipgait.analyses.terms import STABLE_VY_TOL, VIABILITY_THRESHOLD
 from slipgait.analyses.windows import check_grid, viability_windows
 from slipgait.maps import numba_threads
@@ -49,17 +49,7 @@ def _check_inputs(maps: xr.Dataset, mesh: xr.Dataset, max_steps: int) -> tuple:
     """Validated (r, vy, alphas) of the mesh and maps."""
     if not 1 <= max_steps <= np.iinfo(np.int16).max:
         raise ValueError(f"max_steps must be in [1, 32767], got {max_steps}")
-    n_point = mesh.sizes.get("point", -1)
-    if maps.sizes.get("point") != n_point:
-        raise ValueError(
-            f"maps has {maps.sizes.get('point')} points but the mesh has {n_point} vertices"
-        )
-    r = np.asarray(mesh["r"].values, dtype=np.float64)
-    vy = np.asarray(mesh["vy"].values, dtype=np.float64)
-    if "r" in maps.coords and not np.allclose(maps["r"].values, r, rtol=0, atol=1e-12):
-        raise ValueError("maps point coordinate r does not match the mesh vertices")
-    if "vy" in maps.coords and not np.allclose(maps["vy"].values, vy, rtol=0, atol=1e-12):
-        raise ValueError("maps point coordinate vy does not match the mesh vertices")
+    r, vy = same_points(maps, mesh, "maps", "mesh")
     alphas = np.asarray(maps["alpha"].values, dtype=np.float64)
     check_grid(alphas)
     return r, vy, alphas

@@ -7,6 +7,9 @@ folder, so this script stages one source tree and builds it:
 
 1. ``npm ci`` installs MathJax 3 (``book/package.json``, ``book/package-lock.json``) into
    ``book/_vendor/node_modules``; skipped when it is already installed from the same lock.
+   Either way the copy is then verified file by file against ``book/mathjax.sha256`` (size
+   and SHA-256 of every file of the locked tarball): ``npm ci`` exits 0 on a full disk and
+   leaves empty files, so a missing, empty or changed file stops the build with its name.
 2. ``<out>/_build/source`` receives a copy of ``book/`` and of ``notebooks/*.md`` (as
    ``notebooks/<name>.md``), a ``_toc.yml`` that keeps only the pages of ``book/_toc.yml``
    whose file exists, and ``_mathjax_extra/_static/mathjax/`` linking to MathJax's files.
@@ -18,6 +21,11 @@ Usage::
 
     python book/build.py --results results        # HTML in book/_build/html
     SLIPGAIT_RESULTS=results python book/build.py
+    python book/build.py --write-mathjax-manifest # after changing MathJax's version
+
+``--write-mathjax-manifest`` rewrites ``book/mathjax.sha256`` from the tarball that the lock's
+``integrity`` (SHA-512) names, read from npm's cache (``npm cache add mathjax@VERSION`` puts it
+there) and checked against that SHA-512 first, so the manifest never comes from a damaged install.
 
 The exit status is non-zero when any step fails, including any Sphinx warning or a
 notebook cell that raises.
@@ -32,14 +40,19 @@ already). A notebook missing from the TOC stops the build with a message naming 
 from __future__ import annotations
 
 import argparse
+import base64
 import copy
 import fcntl
 import filecmp
+import hashlib
+import io
+import json
 import os
 import re
 import shutil
 import subprocess
 import sys
+import tarfile
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +62,8 @@ BOOK_DIR = Path(__file__).resolve().parent
 REPO_ROOT = BOOK_DIR.parent
 NOTEBOOKS_DIR = REPO_ROOT / "notebooks"
 VENDOR_DIR = BOOK_DIR / "_vendor"
+#: Size and SHA-256 of every file of the locked MathJax tarball (``--write-mathjax-manifest``).
+MATHJAX_MANIFEST = BOOK_DIR / "mathjax.sha256"
 
 #: Folder of the staged source that ``html_extra_path`` in ``_config.yml`` names.
 MATHJAX_EXTRA = "_mathjax_extra"
@@ -79,6 +94,7 @@ NOT_STAGED = frozenset(
         "build.py",
         "package.json",
         "package-lock.json",
+        "mathjax.sha256",
         ".gitignore",
         "__pycache__",
         ".ipynb_checkpoints",
@@ -92,7 +108,121 @@ class BookBuildError(RuntimeError):
     """A step of the book build failed; the message says which and why."""
 
 
-def ensure_mathjax(vendor_dir: Path = VENDOR_DIR) -> Path:
+def _locked_mathjax(lock_path: Path = BOOK_DIR / "package-lock.json") -> tuple[str, str]:
+    """Version and ``integrity`` (``sha512-<base64>``) of MathJax in the npm lock."""
+    entry = json.loads(lock_path.read_text())["packages"]["node_modules/mathjax"]
+    return entry["version"], entry["integrity"]
+
+
+def _manifest_header(version: str, integrity: str) -> str:
+    return f"# mathjax {version} {integrity}"
+
+
+def write_mathjax_manifest(
+    npm_cache: Path | None = None, manifest: Path = MATHJAX_MANIFEST
+) -> Path:
+    """Write ``book/mathjax.sha256`` from the locked MathJax tarball in npm's cache.
+
+    The tarball is found by the lock's ``integrity`` in npm's content-addressed cache and
+    checked against it before any line is written; then one line per file of the package:
+    ``<sha256>  <size>  <path in the package>``.
+
+    Parameters
+    ----------
+    npm_cache : Path, optional
+        npm's cache folder (default ``$npm_config_cache`` or ``~/.npm``).
+    manifest : Path, optional
+        The file to write.
+
+    Returns
+    -------
+    Path
+        ``manifest``.
+
+    Raises
+    ------
+    BookBuildError
+        If the tarball is not in the cache or does not match the lock.
+    """
+    version, integrity = _locked_mathjax()
+    algo, _, b64 = integrity.partition("-")
+    digest = base64.b64decode(b64)
+    hexd = digest.hex()
+    cache = npm_cache or Path(os.environ.get("npm_config_cache", Path.home() / ".npm"))
+    tarball = cache / "_cacache" / "content-v2" / algo / hexd[:2] / hexd[2:4] / hexd[4:]
+    if not tarball.is_file():
+        raise BookBuildError(
+            f"mathjax {version} is not in npm's cache ({tarball}): run "
+            f"`npm cache add mathjax@{version}` first"
+        )
+    data = tarball.read_bytes()
+    if hashlib.new(algo, data).digest() != digest:
+        raise BookBuildError(f"{tarball} does not match the lock's integrity {integrity}")
+    lines = []
+    with tarfile.open(fileobj=io.BytesIO(data), mode="r:gz") as tar:
+        for member in tar.getmembers():
+            if member.isfile():
+                content = tar.extractfile(member).read()
+                name = member.name.split("/", 1)[1]  # npm strips the tarball's top folder
+                lines.append(f"{hashlib.sha256(content).hexdigest()}  {len(content)}  {name}")
+    text = "\n".join([_manifest_header(version, integrity), *sorted(lines, key=_path_of)])
+    manifest.write_text(text + "\n")
+    return manifest
+
+
+def _path_of(line: str) -> str:
+    return line.split("  ", 2)[2]
+
+
+def verify_mathjax(package_dir: Path, manifest: Path = MATHJAX_MANIFEST) -> int:
+    """Check an installed MathJax file by file against the manifest of its locked tarball.
+
+    Parameters
+    ----------
+    package_dir : Path
+        The installed package (``_vendor/node_modules/mathjax``).
+    manifest : Path, optional
+        ``book/mathjax.sha256``.
+
+    Returns
+    -------
+    int
+        The number of files checked.
+
+    Raises
+    ------
+    BookBuildError
+        One line naming the first missing, empty or changed file (and how many are bad),
+        and how to repair; or naming a manifest that is not for the locked version.
+    """
+    lines = manifest.read_text().splitlines()
+    version, integrity = _locked_mathjax()
+    if not lines or lines[0] != _manifest_header(version, integrity):
+        raise BookBuildError(
+            f"{manifest} is not for the locked mathjax {version}: regenerate it with "
+            "`python book/build.py --write-mathjax-manifest`"
+        )
+    bad = []
+    for line in lines[1:]:
+        digest, size, name = line.split("  ", 2)
+        path = package_dir / name
+        if not path.is_file():
+            bad.append(f"{path} is missing")
+        elif path.stat().st_size != int(size):
+            bad.append(f"{path} has {path.stat().st_size} bytes instead of {size}")
+        elif hashlib.sha256(path.read_bytes()).hexdigest() != digest:
+            bad.append(f"{path} differs from the locked tarball")
+    if bad:
+        more = f" (and {len(bad) - 1} more of {len(lines) - 1} files)" if len(bad) > 1 else ""
+        raise BookBuildError(
+            f"MathJax copy is damaged: {bad[0]}{more}; a full disk during `npm ci`? Free some "
+            f"space and build again (the next build reinstalls it; or delete "
+            f"{package_dir.parent} by hand)"
+        )
+    return len(lines) - 1
+
+
+def ensure_mathjax(vendor_dir: Path = VENDOR_DIR, manifest: Path = MATHJAX_MANIFEST) -> Path:
     """Install MathJax with ``npm ci`` unless the locked version is already installed.
 
     Parameters
@@ -100,16 +230,19 @@ def ensure_mathjax(vendor_dir: Path = VENDOR_DIR) -> Path:
     vendor_dir : Path
         Folder that receives copies of ``book/package.json`` and ``book/package-lock.json``
         and the ``node_modules`` folder.
+    manifest : Path, optional
+        Size and SHA-256 of every file of the locked tarball (:func:`verify_mathjax`).
 
     Returns
     -------
     Path
-        MathJax's ``es5`` folder (it contains ``tex-mml-chtml.js``).
+        MathJax's ``es5`` folder (it contains ``tex-mml-chtml.js``), verified file by file.
 
     Raises
     ------
     BookBuildError
-        If npm is missing or ``npm ci`` fails.
+        If npm is missing, ``npm ci`` fails, or the copy (new or old) has a missing, empty or
+        changed file; the copy is then marked for reinstalling by the next build.
     """
     vendor_dir.mkdir(parents=True, exist_ok=True)
     es5 = vendor_dir / "node_modules" / "mathjax" / "es5"
@@ -123,6 +256,7 @@ def ensure_mathjax(vendor_dir: Path = VENDOR_DIR) -> Path:
             for name in manifests
         )
         if installed:
+            _verified(es5, vendor_dir, manifest)
             return es5
         npm = shutil.which("npm")
         if npm is None:
@@ -137,9 +271,18 @@ def ensure_mathjax(vendor_dir: Path = VENDOR_DIR) -> Path:
         if done.returncode != 0:
             (vendor_dir / "package-lock.json").unlink(missing_ok=True)
             raise BookBuildError(f"`npm ci` in {vendor_dir} failed (exit {done.returncode})")
-        if not (es5 / MATHJAX_ENTRY).is_file():
-            raise BookBuildError(f"npm installed MathJax without {MATHJAX_ENTRY} in {es5}")
+        # npm ci exits 0 on a full disk, leaving empty files: its exit status is not enough
+        _verified(es5, vendor_dir, manifest)
     return es5
+
+
+def _verified(es5: Path, vendor_dir: Path, manifest: Path) -> None:
+    """:func:`verify_mathjax`; on a damaged copy drop the lock copy so the next build reinstalls."""
+    try:
+        verify_mathjax(es5.parent, manifest)
+    except BookBuildError:
+        (vendor_dir / "package-lock.json").unlink(missing_ok=True)
+        raise
 
 
 def load_toc(path: Path = BOOK_DIR / "_toc.yml") -> dict[str, Any]:
@@ -400,7 +543,19 @@ def main(argv: list[str] | None = None) -> int:
         default=NOTEBOOKS_DIR,
         help="folder of the MyST notebooks to include (default: the repository's notebooks/)",
     )
+    parser.add_argument(
+        "--write-mathjax-manifest",
+        action="store_true",
+        help="rewrite book/mathjax.sha256 from the locked MathJax tarball in npm's cache",
+    )
     args = parser.parse_args(argv)
+    if args.write_mathjax_manifest:
+        try:
+            print(f"wrote {write_mathjax_manifest()}")
+        except BookBuildError as exc:
+            print(f"book build failed: {exc}", file=sys.stderr)
+            return 1
+        return 0
     try:
         html = build_book(args.results, args.out, notebooks_dir=args.notebooks)
     except (BookBuildError, ValueError) as exc:

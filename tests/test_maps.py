@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 import slipgait
+import slipgait.memory
 from slipgait import OUTCOME_NAMES, Params
+from slipgait.maps import MemoryRequestError, available_memory_bytes, estimate_sweep_bytes
 
 P = Params()
 
@@ -102,3 +104,35 @@ def test_constant_alpha_steps_matches_iterate():
     for k, a in enumerate([68.0, 75.0]):
         run = slipgait.iterate("W", 0.98, 0.2, [a] * 6, P)
         assert steps[k, 0] == sum(s.ok for s in run)
+
+
+@pytest.mark.parametrize("chunk", [-1, 0, 1.5, True, "8", None])
+def test_sweep_refuses_bad_chunk_sizes(chunk):
+    # chunk_points=-1 skipped the kernels and returned uninitialised memory
+    with pytest.raises(ValueError, match="chunk_points must be an integer >= 1"):
+        slipgait.sweep([0.97], [0.0], [70.0], P, chunk_points=chunk)
+
+
+def test_sweep_chunk_size_does_not_change_results(grid):
+    r, vy, alphas, maps = grid
+    small = slipgait.sweep(r[:20], vy[:20], alphas, P, chunk_points=np.int64(3))
+    for key, value in small.items():
+        np.testing.assert_array_equal(value, maps[key][:, :20], err_msg=key)
+
+
+def test_sweep_and_step_arrays_refuse_more_than_the_machine(monkeypatch):
+    need = estimate_sweep_bytes(100, 5)
+    assert need == 2 * 5 * 100 * (7 * 8 + 8 + 2)
+    monkeypatch.setattr(slipgait.memory, "available_memory_bytes", lambda: need // 2)
+    monkeypatch.setattr(slipgait.memory, "SMALL_REQUEST", 0)
+    r, vy = np.full(100, 0.97), np.zeros(100)
+    with pytest.raises(MemoryRequestError, match=r"100 points x 5 angles needs ~.*GiB available"):
+        slipgait.sweep(r, vy, np.linspace(60, 70, 5), P)
+    with pytest.raises(MemoryRequestError, match=r"step_arrays of 5000 elements needs ~"):
+        slipgait.step_arrays("W", r, vy, np.linspace(60, 70, 50)[:, None], P)
+    # a smaller request still runs
+    assert slipgait.sweep(r[:10], vy[:10], [70.0], P)["R_outcome"].shape == (1, 10)
+
+
+def test_available_memory_is_positive():
+    assert available_memory_bytes() > 2**20

@@ -123,3 +123,14 @@ def test_bad_radius():
 def test_duplicate_points_rejected():
     with pytest.raises(ValueError, match="not mesh vertices"):
         triangulate(np.array([0.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 0.0]))
+
+
+@pytest.mark.parametrize("bad", [11, 0, -5, 12.5, True, "20", None, float("nan"), float("inf")])
+def test_bad_vertex_counts_are_one_value_error(bad):
+    with pytest.raises(ValueError, match=r"n_vertices must be an integer >= 12, got"):
+        disk_points(1.0, bad)
+
+
+def test_integral_float_vertex_count_accepted():
+    x, _, _ = disk_points(1.0, 20.0)
+    assert x.size == 20

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import numbers
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
@@ -18,6 +19,13 @@ from numpy.typing import ArrayLike, NDArray
 from .core import layout
 from .core import maps as kernels
 from .core.outcomes import GAIT_NAMES, OUTCOME_NAMES
+from .memory import (
+    MemoryRequestError,
+    available_memory_bytes,
+    check_memory,
+    estimate_step_arrays_bytes,
+    estimate_sweep_bytes,
+)
 from .motion import Trajectory
 from .params import Params, Tolerances, check_alpha_deg, check_gait
 from .vocabulary import Family, Gait, Outcome
@@ -34,6 +42,11 @@ __all__ = [
     "trajectory",
     "gait_code",
     "numba_threads",
+    "MemoryRequestError",
+    "available_memory_bytes",
+    "check_memory",
+    "estimate_sweep_bytes",
+    "estimate_step_arrays_bytes",
 ]
 
 
@@ -270,6 +283,11 @@ def step_arrays(
     dict
         Arrays ``r``, ``vy``, ``vx`` [m, m/s], ``outcome`` (int8), ``gait`` (int8
         label), ``step_time`` [s], ``step_length`` [m], ``energy_error`` [J].
+
+    Raises
+    ------
+    MemoryRequestError
+        If the arrays (:func:`estimate_step_arrays_bytes`) exceed the available memory.
     """
     params = params or Params()
     tol = tol or Tolerances()
@@ -278,6 +296,12 @@ def step_arrays(
         np.asarray(r, float), np.asarray(vy, float), np.asarray(alpha_deg, float)
     )
     shape = rb.shape
+    # broadcasting made views; the copies and images below are checked before they exist
+    check_memory(
+        estimate_step_arrays_bytes(rb.size),
+        f"step_arrays of {rb.size} elements",
+        "use fewer points or angles per call",
+    )
     rr, vv = _as_1d("r", rb.ravel()), _as_1d("vy", vb.ravel())
     aa = _alphas_rad(ab.ravel()) if ab.size else ab.ravel()
     out = np.empty((rr.size, layout.N_OUT))
@@ -312,7 +336,7 @@ def sweep(
         True draws a progress bar on stderr; a callable gets ``(done, total)``
         point counts after each chunk.
     chunk_points : int
-        Points per kernel call (the granularity of the progress report).
+        Points per kernel call (the granularity of the progress report), an integer >= 1.
 
     Returns
     -------
@@ -320,9 +344,22 @@ def sweep(
         For each family F: ``F_r``, ``F_vy``, ``F_vx``, ``F_outcome`` (int8),
         ``F_step_time``, ``F_step_length``, ``F_energy_error`` of shape
         (n_alpha, n_point), plus ``D_gait`` (int8 label). Failed entries are NaN.
+
+    Raises
+    ------
+    ValueError
+        On a bad ``chunk_points``, family, angle or unequal ``r`` and ``vy``.
+    MemoryRequestError
+        If the result (:func:`estimate_sweep_bytes`) exceeds the available memory.
     """
     params = params or Params()
     tol = tol or Tolerances()
+    # a chunk size < 1 skipped the kernel loop and returned uninitialised memory
+    if isinstance(chunk_points, bool) or not isinstance(chunk_points, numbers.Integral):
+        raise ValueError(f"chunk_points must be an integer >= 1, got {chunk_points!r}")
+    if chunk_points < 1:
+        raise ValueError(f"chunk_points must be an integer >= 1, got {chunk_points!r}")
+    chunk_points = int(chunk_points)
     rr, vv = _as_1d("r", r), _as_1d("vy", vy)
     if rr.shape != vv.shape:
         raise ValueError(f"r and vy must have the same length, got {rr.size} and {vv.size}")
@@ -333,6 +370,12 @@ def sweep(
             raise ValueError(f"unknown map family {f!r}: expected 'R' or 'D'")
     model, tolv = params.model_array(), tol.tol_array()
     n_point, n_alpha = rr.size, alphas.size
+    chunk_bytes = n_alpha * min(chunk_points, n_point) * (layout.N_OUT + 1) * 8
+    check_memory(
+        estimate_sweep_bytes(n_point, n_alpha, len(fams)) + chunk_bytes,
+        f"sweep of {n_point} points x {n_alpha} angles",
+        "use fewer points or angles, or run the workflow (it sweeps in chunks)",
+    )
     report = _progress_reporter(progress, n_point * len(fams))
     result: dict[str, NDArray] = {}
     done = 0

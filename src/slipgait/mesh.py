@@ -20,6 +20,7 @@ area in hat coordinates), in the physical coordinates (r, vy) the maps take.
 from __future__ import annotations
 
 import math
+import numbers
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,6 +32,7 @@ if TYPE_CHECKING:  # xarray and scipy load when a mesh is built: `import slipgai
 
 __all__ = [
     "BOUNDARY_RATIO",
+    "MIN_VERTICES",
     "boundary_count",
     "disk_mesh",
     "disk_points",
@@ -46,7 +48,8 @@ BOUNDARY_RATIO = 545.0 / math.sqrt(65896.0)
 #: of the boundary spacing; 0.6 maximises the smallest triangle angle.
 _BOUNDARY_GAP = 0.6
 
-_MIN_VERTICES = 12
+#: Fewest vertices of a mesh (and of ``slipgait sweep --points``).
+MIN_VERTICES = 12
 
 _GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
 
@@ -259,7 +262,10 @@ def sample_disk(
 
 
 def _check_count(n_vertices: int) -> int:
+    bad = isinstance(n_vertices, bool) or not isinstance(n_vertices, numbers.Real)
+    if bad or not math.isfinite(n_vertices) or int(n_vertices) != n_vertices:
+        raise ValueError(f"n_vertices must be an integer >= {MIN_VERTICES}, got {n_vertices!r}")
     n = int(n_vertices)
-    if n != n_vertices or n < _MIN_VERTICES:
-        raise ValueError(f"n_vertices must be an integer >= {_MIN_VERTICES}, got {n_vertices!r}")
+    if n < MIN_VERTICES:
+        raise ValueError(f"n_vertices must be an integer >= {MIN_VERTICES}, got {n_vertices!r}")
     return n

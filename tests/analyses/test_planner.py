@@ -7,6 +7,8 @@ import pytest
 
 from slipgait import Params, iterate, step
 from slipgait.analyses.planner import GOAL_VY_TOL, Planner
+from slipgait.analyses.planner.beam import planner_bytes
+from slipgait.memory import MemoryRequestError
 
 W_FIXED = (0.9762897750679743, 0.0)  # the stable walking fixed point at alpha = 70 deg
 
@@ -125,3 +127,25 @@ def test_monte_carlo_with_noise_reaches_the_goal_band(planner):
     assert not planner.in_goal_band("W", plan.goal["r"], 2.0 * GOAL_VY_TOL)
     assert not planner.in_goal_band("W", 0.90, 0.0)
     assert np.isfinite(plan.min_margin)
+
+
+def test_tiny_alpha_step_refused_with_estimate_before_allocating():
+    # alpha_step 1e-9 asked for a 261 GiB angle grid, then for far more
+    with pytest.raises(MemoryRequestError, match=r"35000000001 angles .*needs ~.*GiB"):
+        Planner(alpha_step=1e-9)
+
+
+def test_planner_bytes_of_the_defaults_is_small():
+    assert planner_bytes(141, 401, 30, 20) < 2**27
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "3", None, True])
+def test_bad_seed_refused_before_planning(seed, monkeypatch):
+    p = Planner()
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("planned before the seed was checked")
+
+    monkeypatch.setattr(p, "plan", forbidden)
+    with pytest.raises(ValueError, match="seed must be a non-negative integer"):
+        p.monte_carlo(*W_FIXED, to="GR", sigma=0.1, trials=2, seed=seed)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import importlib.util
 import json
 import re
+import shutil
+import subprocess
 from html.parser import HTMLParser
 from pathlib import Path
 from types import ModuleType
@@ -406,3 +408,81 @@ def test_staged_copy_is_removed_and_rebuilt(book_build: ModuleType, tmp_path: Pa
     assert not (stage / "build.py").exists() and not (stage / "_vendor").exists()
     mathjax = stage / "_mathjax_extra" / "_static" / "mathjax"
     assert sorted(p.name for p in mathjax.iterdir()) == ["output", "tex-mml-chtml.js"]
+
+
+# ---------------------------------------------------------------- MathJax copy, file by file
+
+FONT = "es5/output/chtml/fonts/woff-v2/MathJax_Main-Regular.woff"
+
+
+@pytest.fixture
+def vendor_copy(book_build: ModuleType, tmp_path: Path) -> Path:
+    """A copy of ``book/_vendor`` (installed once with npm ci if needed) to damage."""
+    if not (book_build.VENDOR_DIR / "node_modules" / "mathjax").is_dir():
+        book_build.ensure_mathjax()
+    dst = tmp_path / "_vendor"
+    shutil.copytree(book_build.VENDOR_DIR, dst, ignore=shutil.ignore_patterns(".install.lock"))
+    return dst
+
+
+def test_mathjax_manifest_is_for_the_locked_tarball(book_build: ModuleType, tmp_path: Path):
+    lines = (BOOK_DIR / "mathjax.sha256").read_text().splitlines()
+    lock = json.loads((BOOK_DIR / "package-lock.json").read_text())["packages"]
+    entry = lock["node_modules/mathjax"]
+    assert lines[0] == f"# mathjax {entry['version']} {entry['integrity']}"
+    assert any(line.endswith(f"  {FONT}") for line in lines) and len(lines) > 100
+    try:  # regenerated from npm's cache (checked against the lock's sha512): the same
+        again = book_build.write_mathjax_manifest(manifest=tmp_path / "m.sha256")
+    except book_build.BookBuildError as exc:
+        pytest.skip(f"no locked tarball in npm's cache: {exc}")
+    assert again.read_text().splitlines() == lines
+
+
+def test_intact_mathjax_copy_passes(book_build: ModuleType, vendor_copy: Path, monkeypatch):
+    monkeypatch.setattr(book_build.shutil, "which", lambda name: None)  # npm is not needed
+    es5 = book_build.ensure_mathjax(vendor_copy)
+    assert es5 == vendor_copy / "node_modules" / "mathjax" / "es5"
+    assert book_build.verify_mathjax(es5.parent) > 100
+
+
+@pytest.mark.parametrize("damage", ["truncated", "empty", "missing", "changed"])
+def test_damaged_mathjax_copy_stops_the_build(
+    book_build: ModuleType, vendor_copy: Path, damage: str, monkeypatch
+):
+    font = vendor_copy / "node_modules" / "mathjax" / FONT
+    data = font.read_bytes()
+    if damage == "truncated":
+        font.write_bytes(data[: len(data) // 2])
+    elif damage == "empty":
+        font.write_bytes(b"")
+    elif damage == "missing":
+        font.unlink()
+    else:
+        font.write_bytes(bytes([data[0] ^ 1]) + data[1:])
+    monkeypatch.setattr(book_build.shutil, "which", lambda name: None)  # no reinstall now
+    with pytest.raises(book_build.BookBuildError) as info:
+        book_build.ensure_mathjax(vendor_copy)
+    message = str(info.value)
+    assert "\n" not in message and str(font) in message
+    assert "Free some space" in message and "node_modules" in message
+    # the next build reinstalls: the lock copy that marks an installed copy is gone
+    assert not (vendor_copy / "package-lock.json").exists()
+
+
+def test_mathjax_npm_ci_exit_0_on_a_full_disk_is_caught(
+    book_build: ModuleType, vendor_copy: Path, monkeypatch
+):
+    # npm ci exits 0 despite ENOSPC and leaves zero-byte files (the fonts among them)
+    (vendor_copy / "package-lock.json").unlink()
+    fonts = (vendor_copy / "node_modules" / "mathjax" / FONT).parent
+
+    def npm_ci_on_full_disk(cmd, cwd, check):
+        for font in fonts.iterdir():
+            font.write_bytes(b"")
+        return subprocess.CompletedProcess(cmd, 0)
+
+    monkeypatch.setattr(book_build.shutil, "which", lambda name: "/usr/bin/npm")
+    monkeypatch.setattr(book_build.subprocess, "run", npm_ci_on_full_disk)
+    with pytest.raises(book_build.BookBuildError, match=r"has 0 bytes instead of .* more of"):
+        book_build.ensure_mathjax(vendor_copy)
+    assert not (vendor_copy / "package-lock.json").exists()

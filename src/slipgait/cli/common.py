@@ -10,9 +10,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import tempfile
 from pathlib import Path
 from typing import Any
 
+from slipgait.data.io import check_output_path as check_writable
 from slipgait.data.io import nan_to_none
 from slipgait.params import Params, Tolerances
 from slipgait.vocabulary import GAITS, Gait
@@ -24,7 +27,11 @@ __all__ = [
     "EXIT_USAGE",
     "Parser",
     "UsageError",
+    "add_alpha_option",
+    "add_alpha_range_options",
+    "add_json_option",
     "add_model_options",
+    "add_point_options",
     "check_output_path",
     "emit_json",
     "finite_number",
@@ -146,6 +153,62 @@ def add_model_options(parser: argparse.ArgumentParser, energy_required: bool = F
     group.add_argument("--atol", type=finite_number, default=None, help="integrator atol")
 
 
+def add_point_options(parser: argparse.ArgumentParser) -> None:
+    """Add the required section point ``--r`` [m] and ``--vy`` [m/s].
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
+    parser.add_argument(
+        "--r", type=finite_number, required=True, help="leg length on the section [m]"
+    )
+    parser.add_argument(
+        "--vy", type=finite_number, required=True, help="vertical speed on the section [m/s]"
+    )
+
+
+def add_alpha_option(parser: argparse.ArgumentParser) -> None:
+    """Add the required angle of attack ``--alpha`` [degree].
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
+    parser.add_argument(
+        "--alpha", type=finite_number, required=True, help="angle of attack [degree]"
+    )
+
+
+def add_alpha_range_options(parser: argparse.ArgumentParser) -> None:
+    """Add the angle range ``--alpha-min`` (default 55) and ``--alpha-max`` (default 90) [degree].
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
+    parser.add_argument(
+        "--alpha-min", type=finite_number, default=55.0, help="smallest angle [degree] (default 55)"
+    )
+    parser.add_argument(
+        "--alpha-max", type=finite_number, default=90.0, help="largest angle [degree] (default 90)"
+    )
+
+
+def add_json_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--json``: print one JSON object instead of text.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
 def params_from(args: argparse.Namespace) -> tuple[Params, Tolerances]:
     """The model parameters and integrator tolerances of the parsed model options.
 
@@ -197,10 +260,28 @@ def check_output_path(path: Path, suffix: str | None = None) -> Path:
     Raises
     ------
     UsageError
-        If the folder of ``path`` does not exist or the suffix is wrong.
+        If the suffix is wrong, ``path`` is a folder, its folder does not exist or is a
+        file, or nothing can be written there (a read-only folder, ``/proc``, ...). Checked
+        before any computation, so a bad ``--out`` never costs a sweep.
     """
-    if not path.parent.is_dir():
-        raise UsageError(f"output folder does not exist: {str(path.parent)!r}")
     if suffix and path.suffix != suffix:
         raise UsageError(f"output file must end in {suffix}, got {str(path)!r}")
+    if path.is_dir():
+        raise UsageError(f"output file {str(path)!r} is a folder: name a file inside it")
+    parent = Path(os.path.realpath(path)).parent
+    if parent.exists() and not parent.is_dir():
+        raise UsageError(f"output folder {str(path.parent)!r} is a file, not a folder")
+    if not parent.is_dir():
+        raise UsageError(f"output folder does not exist: {str(path.parent)!r}")
+    try:
+        check_writable(path)
+        # os.access says yes to root everywhere: only a real file shows a read-only folder
+        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        why = exc.strerror or exc.__class__.__name__
+        raise UsageError(
+            f"cannot write the output file {str(path)!r} in {str(parent)!r}: {why}"
+        ) from None
     return path

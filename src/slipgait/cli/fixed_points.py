@@ -13,9 +13,10 @@ from slipgait.cli.common import (
     EXIT_OK,
     GAIT_HELP,
     UsageError,
+    add_alpha_option,
+    add_json_option,
     add_model_options,
     emit_json,
-    finite_number,
     params_from,
     positive_int,
 )
@@ -41,9 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         The command's parser.
     """
     parser.add_argument("gait", help=GAIT_HELP)
-    parser.add_argument(
-        "--alpha", type=finite_number, required=True, help="angle of attack [degree]"
-    )
+    add_alpha_option(parser)
     parser.add_argument(
         "--grid",
         type=positive_int,
@@ -51,7 +50,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="points of the diameter vy = 0 scanned for roots (default 2001)",
     )
     add_model_options(parser)
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_option(parser)
 
 
 def run(args: argparse.Namespace) -> int:

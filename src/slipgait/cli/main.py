@@ -11,6 +11,7 @@ end with one line on stderr and exit status 2, never a traceback, and nothing on
 from __future__ import annotations
 
 import argparse
+import difflib
 import sys
 from collections.abc import Sequence
 from types import ModuleType
@@ -56,6 +57,38 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _option_names(parser: argparse.ArgumentParser) -> list[str]:
+    return [s for action in parser._actions for s in action.option_strings]
+
+
+def _check_options(parser: argparse.ArgumentParser, argv: list[str]) -> None:
+    """Name a mistyped ``--option`` first (argparse reports a missing required one instead).
+
+    Raises
+    ------
+    UsageError
+        ``unrecognized argument --alpah (did you mean --alpha?)`` for the first ``--word``
+        that is neither an option of the command nor the start of one (argparse accepts
+        unique abbreviations).
+    """
+    known = _option_names(parser)
+    command = next((a for a in argv if not a.startswith("-")), None)
+    subparsers = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    if command is not None and subparsers and command in subparsers[0].choices:
+        known += _option_names(subparsers[0].choices[command])
+    for arg in argv:
+        if arg == "--":
+            return
+        if not arg.startswith("--"):
+            continue
+        name = arg.split("=", 1)[0]
+        if any(option.startswith(name) for option in known):
+            continue
+        close = difflib.get_close_matches(name, [o for o in known if o.startswith("--")], n=1)
+        hint = f" (did you mean {close[0]}?)" if close else ""
+        raise UsageError(f"unrecognized argument {name}{hint}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``slipgait`` console script.
 
@@ -70,10 +103,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         The command's exit status; :data:`~slipgait.cli.common.EXIT_USAGE` after a user
         mistake (one line on stderr), :data:`EXIT_INTERRUPTED` after Ctrl-C.
     """
+    argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        _check_options(parser, argv)
+        args = parser.parse_args(argv)
         return int(args.run(args) or 0)
-    except (UsageError, ValueError) as exc:
+    except (UsageError, ValueError, OSError) as exc:
+        # OSError: a full disk (DiskFullError names the file) or a folder that went away
         message = str(exc).splitlines()[0] if str(exc) else exc.__class__.__name__
         print(f"slipgait: error: {message}", file=sys.stderr)
         return EXIT_USAGE

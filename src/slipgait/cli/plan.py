@@ -15,7 +15,10 @@ from slipgait.cli.common import (
     EXIT_OK,
     GAIT_CHOICES,
     UsageError,
+    add_alpha_range_options,
+    add_json_option,
     add_model_options,
+    add_point_options,
     emit_json,
     finite_number,
     params_from,
@@ -41,12 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The command's parser.
     """
-    parser.add_argument(
-        "--r", type=finite_number, required=True, help="leg length on the section [m]"
-    )
-    parser.add_argument(
-        "--vy", type=finite_number, required=True, help="vertical speed on the section [m/s]"
-    )
+    add_point_options(parser)
     parser.add_argument("--to", required=True, help=f"target gait: {GAIT_CHOICES}")
     parser.add_argument(
         "--from",
@@ -57,12 +55,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--max-steps", type=positive_int, default=6, help="most steps before the goal (default 6)"
     )
-    parser.add_argument(
-        "--alpha-min", type=finite_number, default=55.0, help="smallest angle [degree] (default 55)"
-    )
-    parser.add_argument(
-        "--alpha-max", type=finite_number, default=90.0, help="largest angle [degree] (default 90)"
-    )
+    add_alpha_range_options(parser)
     parser.add_argument(
         "--alpha-step",
         type=finite_number,
@@ -94,7 +87,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--seed", type=int, default=0, help="Monte Carlo: seed (default 0)")
     add_model_options(parser)
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_option(parser)
 
 
 def _print_plan(plan: Plan, params: Params) -> None:
@@ -134,6 +127,16 @@ def _check(args: argparse.Namespace) -> None:
         raise UsageError(f"--noise must be a non-negative number of degrees, got {args.noise:g}")
     for name, value in (("--alpha-min", args.alpha_min), ("--alpha-max", args.alpha_max)):
         check_alpha_deg(value, name)
+    # every option is checked here, before the planner spends seconds on its target set
+    if args.alpha_max <= args.alpha_min:
+        raise UsageError(
+            f"--alpha-max {args.alpha_max:g} must exceed --alpha-min {args.alpha_min:g}"
+        )
+    span = args.alpha_max - args.alpha_min
+    if not 0.0 < args.alpha_step <= span:
+        raise UsageError(f"--alpha-step must lie in (0, {span:g}] degrees, got {args.alpha_step:g}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be a non-negative integer, got {args.seed}")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -7,9 +7,11 @@ import argparse
 from slipgait.cli.common import (
     EXIT_OK,
     GAIT_HELP,
+    add_alpha_option,
+    add_json_option,
     add_model_options,
+    add_point_options,
     emit_json,
-    finite_number,
     params_from,
 )
 from slipgait.maps import step
@@ -30,17 +32,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         The command's parser.
     """
     parser.add_argument("gait", help=GAIT_HELP)
-    parser.add_argument(
-        "--r", type=finite_number, required=True, help="leg length on the section [m]"
-    )
-    parser.add_argument(
-        "--vy", type=finite_number, required=True, help="vertical speed on the section [m/s]"
-    )
-    parser.add_argument(
-        "--alpha", type=finite_number, required=True, help="angle of attack [degree]"
-    )
+    add_point_options(parser)
+    add_alpha_option(parser)
     add_model_options(parser)
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_option(parser)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -11,15 +11,17 @@ import numpy as np
 from slipgait.cli.common import (
     EXIT_OK,
     UsageError,
+    add_alpha_range_options,
     add_model_options,
     check_output_path,
-    finite_number,
     params_from,
     positive_int,
 )
 from slipgait.data.datasets import maps_dataset
 from slipgait.data.io import write_netcdf
 from slipgait.maps import sweep
+from slipgait.memory import check_memory, estimate_sweep_bytes
+from slipgait.mesh import MIN_VERTICES as MIN_POINTS
 from slipgait.mesh import disk_mesh
 from slipgait.params import check_alpha_deg
 
@@ -27,6 +29,8 @@ __all__ = ["HELP", "add_arguments", "run"]
 
 #: One-line help of the command in ``slipgait --help``.
 HELP = "one-step maps R and D on a mesh of the disk -> netCDF"
+#: Peak memory of building the mesh, per vertex [bytes] (Qhull's Delaunay: ~860 measured).
+MESH_BYTES_PER_VERTEX = 1024
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -45,12 +49,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="about this many mesh vertices in the disk",
     )
     parser.add_argument("--alphas", type=positive_int, required=True, help="number of angles")
-    parser.add_argument(
-        "--alpha-min", type=finite_number, default=55.0, help="[degree] (default 55)"
-    )
-    parser.add_argument(
-        "--alpha-max", type=finite_number, default=90.0, help="[degree] (default 90)"
-    )
+    add_alpha_range_options(parser)
     parser.add_argument("--out", required=True, help="output netCDF file (.nc)")
 
 
@@ -70,16 +69,35 @@ def run(args: argparse.Namespace) -> int:
     Raises
     ------
     UsageError
-        If the output folder is missing, the file is not ``.nc`` or the angles are reversed.
+        If the output path cannot be written (checked before computing), the angles are
+        reversed or not distinct, ``--points`` is below 12, or the arrays would not fit in
+        the available memory (the estimate is in the message).
     """
     out = check_output_path(Path(args.out), ".nc")
     lo = check_alpha_deg(args.alpha_min, "--alpha-min")
     hi = check_alpha_deg(args.alpha_max, "--alpha-max")
     if hi < lo:
         raise UsageError(f"--alpha-max {hi:g} is below --alpha-min {lo:g}")
+    if hi == lo and args.alphas > 1:
+        raise UsageError(
+            f"--alphas {args.alphas} angles from --alpha-min {lo:g} to --alpha-max {hi:g} "
+            "repeat one angle: give a wider range or --alphas 1"
+        )
+    if args.points < MIN_POINTS:
+        raise UsageError(f"--points must be at least {MIN_POINTS}, got {args.points}")
     params, tol = params_from(args)
-    mesh = disk_mesh(params, args.points)
+    # refused before the mesh and the maps exist, with the estimate
+    check_memory(
+        estimate_sweep_bytes(args.points, args.alphas) + MESH_BYTES_PER_VERTEX * args.points,
+        f"sweep of {args.points} points x {args.alphas} angles",
+        "use fewer points or angles, or run the workflow (it sweeps in chunks)",
+    )
     alphas = np.linspace(lo, hi, args.alphas)
+    if alphas.size > 1 and not np.all(np.diff(alphas) > 0.0):
+        raise UsageError(
+            f"--alphas {args.alphas} between {lo:g} and {hi:g} degrees are not distinct angles"
+        )
+    mesh = disk_mesh(params, args.points)
     maps = sweep(
         mesh["r"].values,
         mesh["vy"].values,

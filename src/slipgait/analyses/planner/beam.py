@@ -8,7 +8,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from slipgait.analyses.fixed_points import fixed_point_curves, map_jacobian
+from slipgait.analyses.fixed_points import (
+    eigenvalue_pairs,
+    fixed_point_curves,
+    map_jacobian,
+    spectral_radius,
+)
 from slipgait.analyses.planner import monte_carlo as mc
 from slipgait.analyses.planner.cells import CellMap, levels
 from slipgait.analyses.planner.constants import GOAL_VY_TOL, MERGE_CELL, WINDOW_TOL
@@ -23,10 +28,23 @@ from slipgait.analyses.search import (
 from slipgait.analyses.table import OneStepTable
 from slipgait.analyses.windows import grid_margins, window_around
 from slipgait.maps import iterate, step
+from slipgait.memory import check_memory, estimate_step_arrays_bytes
 from slipgait.params import Params, Tolerances, check_alpha_deg, check_gait
 from slipgait.vocabulary import GAITS
 
-__all__ = ["Planner", "plan_transition"]
+__all__ = ["Planner", "plan_transition", "planner_bytes"]
+
+
+def planner_bytes(n_alpha: int, n_grid: int, n_cells: int, beam_width: int) -> int:
+    """Estimated bytes of a :class:`Planner`'s arrays [bytes] (checked before they exist).
+
+    The angle grid, the scan of the target set (``n_alpha`` x ``n_grid`` steps), the cell
+    map (``n_cells**2`` states x every other angle, three gaits) and one depth of the beam
+    (``beam_width`` states x ``n_alpha`` angles, three gaits).
+    """
+    cells = 3 * estimate_step_arrays_bytes(n_cells**2 * ((n_alpha + 1) // 2))
+    beam = 3 * estimate_step_arrays_bytes(beam_width * n_alpha)
+    return 8 * n_alpha + estimate_step_arrays_bytes(n_alpha * n_grid) + cells + beam
 
 
 @dataclass
@@ -112,6 +130,12 @@ class Planner:
                 f"good_margin must be a positive number of degrees, got {good_margin!r}"
             )
         n = int(math.floor((hi - lo) / step_deg + 1e-9)) + 1
+        # a tiny alpha_step asked for hundreds of GiB: refused here, before any array exists
+        check_memory(
+            planner_bytes(n, int(n_grid), int(n_cells), int(beam_width)),
+            f"a planner of {n} angles (alpha_step {step_deg:g} degree)",
+            "use a larger alpha_step (the default is 0.25 degree)",
+        )
         self.alphas = lo + step_deg * np.arange(n)
         # the cell map's angles: every other grid angle
         self._cell_alphas = self.alphas[:: 2 if n >= 5 else 1]
@@ -453,7 +477,7 @@ class Planner:
     def _goal(self, to: str, land, alpha_star: float, hold_steps: int) -> dict:
         """The fixed point reached: its angle, state, stability and hold window."""
         _, eig = map_jacobian(to, land.r, 0.0, alpha_star, self.params)
-        rho = float(np.max(np.abs(eig)))
+        rho = float(spectral_radius(eig))
         h_lo, h_hi = self._window(to, land.r, land.vy, alpha_star)
         return {
             "gait": to,
@@ -461,7 +485,7 @@ class Planner:
             "r": float(land.r),
             "vy": float(land.vy),
             "stable": bool(np.isfinite(rho) and rho < 1.0),
-            "eigenvalues": [[float(e.real), float(e.imag)] for e in eig],
+            "eigenvalues": eigenvalue_pairs(eig),
             "spectral_radius": rho,
             "hold_steps": hold_steps,
             "window": [h_lo, h_hi],

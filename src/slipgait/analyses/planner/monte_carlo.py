@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -57,7 +58,7 @@ def monte_carlo(
     max_steps : int, optional
         As for :meth:`plan`; a trial may take up to ``2 * max_steps`` steps.
     seed : int, optional
-        Seed of the noise generator.
+        Seed of the noise generator, a non-negative integer (checked before planning).
     plan : Plan, optional
         The nominal plan from (r, vy) (computed if not given).
 
@@ -68,13 +69,17 @@ def monte_carlo(
     Raises
     ------
     ValueError
-        On a negative sigma, a bad trial count, or as :meth:`plan`.
+        On a negative sigma, a bad trial count or seed, or as :meth:`plan`.
     """
     sigma = float(sigma)
     if not (math.isfinite(sigma) and sigma >= 0.0):
         raise ValueError(f"noise sigma must be a non-negative number of degrees, got {sigma!r}")
     if int(trials) != trials or trials < 1:
         raise ValueError(f"trials must be a positive integer, got {trials!r}")
+    # checked before planning: a bad seed used to fail after the whole plan, in numpy's words
+    bad_seed = isinstance(seed, bool) or not isinstance(seed, numbers.Integral)
+    if bad_seed or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     to = check_gait(to)
     nominal = plan if plan is not None else planner.plan(r, vy, to, from_gait, max_steps)
     rng = np.random.default_rng(int(seed))

@@ -277,6 +277,11 @@ def test_shipped_configs_are_valid(tmp_path, extra, jobs, run_snakemake):
         ({"energies": [700.0]}, "energies"),
         ({"book_energy": 830.0}, "book_energy"),
         ({"regions": {"max_steps": 0}}, "regions.max_steps"),
+        # issue 13: a huge atol hung the integrator, a huge max_steps made every map fail
+        ({"tolerances": {"atol": 1e300}}, "tolerances.atol"),
+        ({"tolerances": {"atol": 1e100}}, "tolerances.atol"),
+        ({"tolerances": {"max_steps": 10**19}}, "tolerances.max_steps"),
+        ({"tolerances": {"method": "euler"}}, "tolerances.method"),
     ],
 )
 def test_invalid_config_stops_before_any_job(tmp_path, change, key, run_snakemake):

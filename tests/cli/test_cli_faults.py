@@ -4,6 +4,7 @@ Each test fails if its fault comes back: a traceback, an error after the computa
 wrong option named, or a half-written output file.
 """
 
+import importlib
 import os
 
 import pytest
@@ -194,3 +195,22 @@ def test_sweep_out_in_read_only_folder_refused(tmp_path, capsys, no_work):
         folder.chmod(0o755)
     assert_one_line(code, out, err, str(folder))
     assert list(folder.iterdir()) == []
+
+
+def test_first_call_says_once_that_it_compiles(monkeypatch, capsys):
+    cli_main = importlib.import_module("slipgait.cli.main")  # the module, not the function
+
+    monkeypatch.setattr(cli_main, "kernels_cached", lambda: False)
+    assert cli_main.main(["step", "W", "--r", "0.98", "--vy", "0.2", "--alpha", "68"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("compiling the numba kernels") == 1 and "once" in err
+    monkeypatch.setattr(cli_main, "kernels_cached", lambda: True)
+    cli_main.main(["step", "W", "--r", "0.98", "--vy", "0.2", "--alpha", "68"])
+    assert "compiling" not in capsys.readouterr().err
+
+
+def test_kernel_cache_is_found_after_a_call():
+    cli_main = importlib.import_module("slipgait.cli.main")  # the module, not the function
+
+    cli_main.main(["step", "W", "--r", "0.98", "--vy", "0.2", "--alpha", "68"])
+    assert cli_main.kernels_cached()

@@ -12,15 +12,24 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from types import ModuleType
 
-from slipgait import __version__
+from slipgait import __version__, core
 from slipgait.cli import fixed_points, plan, step, sweep
 from slipgait.cli.common import EXIT_USAGE, Parser, UsageError
 
-__all__ = ["COMMANDS", "EXIT_INTERRUPTED", "build_parser", "main"]
+__all__ = [
+    "COMMANDS",
+    "COMPILING_NOTICE",
+    "EXIT_INTERRUPTED",
+    "build_parser",
+    "kernels_cached",
+    "main",
+]
 
 #: The sub-commands, in the order of ``slipgait --help``: name -> module with ``HELP``,
 #: ``add_arguments`` and ``run``.
@@ -89,6 +98,22 @@ def _check_options(parser: argparse.ArgumentParser, argv: list[str]) -> None:
         raise UsageError(f"unrecognized argument {name}{hint}")
 
 
+#: What the first call after an installation says while numba compiles the kernels.
+COMPILING_NOTICE = (
+    "slipgait: compiling the numba kernels; this happens once after installation "
+    "and takes about a minute (later calls load them from the cache)"
+)
+
+
+def kernels_cached() -> bool:
+    """Whether numba's on-disk cache of the kernels exists (next to the sources or in
+    ``NUMBA_CACHE_DIR``), so that a call loads them instead of compiling them."""
+    folders = [Path(core.__file__).parent / "__pycache__"]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        folders.append(Path(os.environ["NUMBA_CACHE_DIR"]))
+    return any(any(folder.rglob("one_step.*.nbi")) for folder in folders if folder.is_dir())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``slipgait`` console script.
 
@@ -108,6 +133,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser = build_parser()
         _check_options(parser, argv)
         args = parser.parse_args(argv)
+        if not kernels_cached():
+            print(COMPILING_NOTICE, file=sys.stderr)
         return int(args.run(args) or 0)
     except (UsageError, ValueError, OSError) as exc:
         # OSError: a full disk (DiskFullError names the file) or a folder that went away

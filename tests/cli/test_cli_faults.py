@@ -6,6 +6,11 @@ wrong option named, or a half-written output file.
 
 import importlib
 import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import pytest
 
@@ -214,3 +219,25 @@ def test_kernel_cache_is_found_after_a_call():
 
     cli_main.main(["step", "W", "--r", "0.98", "--vy", "0.2", "--alpha", "68"])
     assert cli_main.kernels_cached()
+
+
+def test_sigint_stops_a_long_sweep_promptly_and_writes_nothing(tmp_path):
+    """Issue 13: a job must stop on SIGINT. The sweep returns to Python between chunks."""
+    exe = str(Path(sys.executable).with_name("slipgait"))
+    out = tmp_path / "maps.nc"
+    argv = [exe, "sweep", "--energy", "820", "--points", "20000", "--alphas", "400", "--out"]
+    proc = subprocess.Popen(
+        [*argv, str(out)],
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    time.sleep(8.0)  # imports, kernel cache, the mesh: then well inside the sweep
+    assert proc.poll() is None, "the sweep ended before it could be interrupted"
+    start = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert time.monotonic() - start < 15.0
+    assert "interrupted" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []

@@ -68,6 +68,7 @@ def _function_nodes(tree: ast.AST) -> set[int]:
 
 
 MODULES = sorted(p for p in PACKAGE.rglob("*.py") if "__pycache__" not in p.parts)
+CORE_MODULES = [p for p in MODULES if _layer(_module_name(p)) == "core"]
 
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
@@ -89,10 +90,8 @@ def test_no_module_imports_a_higher_layer_or_hides_an_import(path):
             assert there == "core", f"core module {module} imports {target}"
 
 
-@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+@pytest.mark.parametrize("path", CORE_MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_core_imports_no_third_party_layers(path):
-    if _layer(_module_name(path)) != "core":
-        pytest.skip("only the kernels are restricted to numpy and numba")
     tree = ast.parse(path.read_text())
     for node in ast.walk(tree):
         if isinstance(node, ast.Import | ast.ImportFrom):

@@ -2,7 +2,7 @@
 
 SciPy ``solve_ivp`` (DOP853) with terminal, direction-aware events on the paper's
 polar equations, one chart after the other, flight integrated as well. It implements
-the same model and outcome rules as slipgait (DESIGN.md §1) but none of its code, so
+the same model and outcome rules as slipgait (the book's model chapter) but none of its code, so
 the benchmark also cross-checks the outcome of every map it times.
 """
 

@@ -10,7 +10,8 @@ This module deliberately shares no code and no formulation with ``slipgait.core`
 * events are located by :func:`scipy.integrate.solve_ivp` (DOP853, tight tolerances) with
   terminal events and directions (root finding on the dense output).
 
-The decisions follow DESIGN.md section 1 exactly: touchdown height ``r0 sin(alpha)``;
+The decisions follow the book's model chapter (notebooks/model.md) exactly: touchdown
+height ``r0 sin(alpha)``;
 section S = single stance, mass directly above the stance foot moving forward
 (``x - x_foot`` crossing 0 upwards); lift-off when a leg length reaches ``r0`` increasing;
 an event fires on a sign change in its stated direction only.

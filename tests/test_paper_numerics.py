@@ -10,7 +10,7 @@ error norm (RMS) and the same step-size controller, so both take the same steps 
 rounding, and the images agree far below the tolerances.
 
 The reference shares no code with ``slipgait.core``; the outcome rules are those of
-DESIGN.md section 1 (as in ``tests/reference.py``).
+the model chapter, notebooks/model.md (as in ``tests/reference.py``).
 """
 
 from __future__ import annotations

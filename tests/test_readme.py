@@ -55,4 +55,3 @@ def test_console_examples_run_and_print_what_the_readme_shows(tmp_path, command,
 
 def test_readme_needs_nothing_outside_the_repository():
     assert "../" not in README.replace("../.venv", "")
-    assert "DESIGN.md" not in README

@@ -36,7 +36,7 @@ from reference import (
 import slipgait
 
 GAIT_LABELS = {0: None, 1: "R", 2: "W", 3: "GR"}
-IMAGE_TOL = 1e-8  # [m], [m/s], [s]: the accuracy required by DESIGN.md section 1
+IMAGE_TOL = 1e-8  # [m], [m/s], [s]: the accuracy the model chapter requires
 PER_CLASS = 24  # cases drawn per (set, family, kernel outcome)
 
 

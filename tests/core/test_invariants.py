@@ -19,7 +19,7 @@ P = slipgait.Params()
 CODE = {name: i for i, name in enumerate(slipgait.OUTCOME_NAMES)}
 FLIGHT, SINGLE, DOUBLE = 0, 1, 2
 GUARD_TOL = 1e-9  # [m] or [m/s]: an event located to the kernels' accuracy
-ENERGY_RTOL = 1e-9  # DESIGN.md section 1 / the issue: energy conserved to 1e-9 relative
+ENERGY_RTOL = 1e-9  # the model chapter: energy conserved to 1e-9 relative
 
 
 def _energy(traj, i, p, chart=None):

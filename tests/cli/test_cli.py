@@ -136,5 +136,20 @@ def test_command_table_builds_every_sub_command():
     assert list(COMMANDS) == ["step", "sweep", "fixed-points", "plan"]
     parser = build_parser()
     for name, command in COMMANDS.items():
-        assert command.HELP and callable(command.add_arguments) and callable(command.run)
+        module = command.load()
+        assert command.help and callable(module.add_arguments) and callable(module.run)
         assert name in parser.format_help()
+
+
+def test_a_command_imports_only_its_own_module():
+    code = (
+        "import sys; from slipgait.cli.main import main; main(['step', 'W', '--r', '0.98', "
+        "'--vy', '0.2', '--alpha', '68']); print(sorted(m for m in sys.modules "
+        "if m.startswith('slipgait.cli.')))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    assert "slipgait.cli.step" in out, out
+    for other in ("sweep", "fixed_points", "plan"):
+        assert f"slipgait.cli.{other}'" not in out, out

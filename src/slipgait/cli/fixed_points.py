@@ -22,10 +22,7 @@ from slipgait.cli.common import (
 )
 from slipgait.params import check_alpha_deg, check_gait
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-#: One-line help of the command in ``slipgait --help``.
-HELP = "symmetric fixed points of a gait map at one angle, with eigenvalues and stability"
+__all__ = ["add_arguments", "run"]
 
 
 def _complex(z: complex) -> str:

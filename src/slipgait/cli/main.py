@@ -1,8 +1,10 @@
 """The ``slipgait`` command: the table of sub-commands, the parser and the entry point.
 
-Each sub-command is one module of :mod:`slipgait.cli` with ``HELP`` (its line in
-``slipgait --help``), ``add_arguments(parser)`` and ``run(args) -> exit status``. Adding a
-command is writing such a module and one line in :data:`COMMANDS`.
+Each sub-command is one module of :mod:`slipgait.cli` with ``add_arguments(parser)`` and
+``run(args) -> exit status``; its line in ``slipgait --help`` is in :data:`COMMANDS`. Adding a
+command is writing such a module and one line in :data:`COMMANDS`. The table names modules
+rather than importing them, and only the module of the command being run is imported: a
+``slipgait step`` does not pay for the imports of the analyses behind ``plan``.
 
 User mistakes (a point off the energy disk, an angle out of range, a missing output folder, ...)
 end with one line on stderr and exit status 2, never a traceback, and nothing on stdout.
@@ -12,18 +14,20 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import importlib
 import os
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 
 from slipgait import __version__, core
-from slipgait.cli import fixed_points, plan, step, sweep
 from slipgait.cli.common import EXIT_USAGE, Parser, UsageError
 
 __all__ = [
     "COMMANDS",
+    "Command",
     "COMPILING_NOTICE",
     "EXIT_INTERRUPTED",
     "build_parser",
@@ -31,21 +35,45 @@ __all__ = [
     "main",
 ]
 
-#: The sub-commands, in the order of ``slipgait --help``: name -> module with ``HELP``,
-#: ``add_arguments`` and ``run``.
-COMMANDS: dict[str, ModuleType] = {
-    "step": step,
-    "sweep": sweep,
-    "fixed-points": fixed_points,
-    "plan": plan,
+
+@dataclass(frozen=True)
+class Command:
+    """One sub-command: the module that implements it and its line in ``slipgait --help``."""
+
+    module: str  # dotted name of a module with ``add_arguments`` and ``run``
+    help: str
+
+    def load(self) -> ModuleType:
+        """The command's module (imported on first use; an import error is not swallowed)."""
+        return importlib.import_module(self.module)
+
+
+#: The sub-commands, in the order of ``slipgait --help``.
+COMMANDS: dict[str, Command] = {
+    "step": Command("slipgait.cli.step", "one step of a gait from a point of the section"),
+    "sweep": Command("slipgait.cli.sweep", "one-step maps R and D on a mesh of the disk -> netCDF"),
+    "fixed-points": Command(
+        "slipgait.cli.fixed_points",
+        "symmetric fixed points of a gait map at one angle, with eigenvalues and stability",
+    ),
+    "plan": Command(
+        "slipgait.cli.plan",
+        "plan an angle sequence from a section point to a fixed point of a target gait",
+    ),
 }
 
 #: Exit status after Ctrl-C (128 + SIGINT, the shell's convention).
 EXIT_INTERRUPTED = 130
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands: Sequence[str] | None = None) -> argparse.ArgumentParser:
     """The parser of ``slipgait`` with one sub-parser per entry of :data:`COMMANDS`.
+
+    Parameters
+    ----------
+    commands : sequence of str, optional
+        The sub-commands whose arguments are added (their modules are imported); all of them
+        by default. Every sub-command is listed in ``slipgait --help`` either way.
 
     Returns
     -------
@@ -60,9 +88,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"slipgait {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     for name, command in COMMANDS.items():
-        p = sub.add_parser(name, help=command.HELP)
-        command.add_arguments(p)
-        p.set_defaults(run=command.run)
+        p = sub.add_parser(name, help=command.help)
+        if commands is None or name in commands:
+            module = command.load()
+            module.add_arguments(p)
+            p.set_defaults(run=module.run)
     return parser
 
 
@@ -130,7 +160,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        parser = build_parser()
+        named = [a for a in argv if a in COMMANDS][:1]
+        parser = build_parser(named)
         _check_options(parser, argv)
         args = parser.parse_args(argv)
         if not kernels_cached():

@@ -26,10 +26,8 @@ from slipgait.cli.common import (
 )
 from slipgait.params import Params, check_alpha_deg, check_gait
 
-__all__ = ["EXIT_NO_PLAN", "HELP", "add_arguments", "run"]
+__all__ = ["EXIT_NO_PLAN", "add_arguments", "run"]
 
-#: One-line help of the command in ``slipgait --help``.
-HELP = "plan an angle sequence from a section point to a fixed point of a target gait"
 #: Exit status when no plan reaches the target (an answer, not an input error).
 EXIT_NO_PLAN = 1
 #: Monte Carlo trials when ``--noise`` is given without ``--trials``.

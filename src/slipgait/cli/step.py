@@ -17,10 +17,7 @@ from slipgait.cli.common import (
 from slipgait.maps import step
 from slipgait.params import check_alpha_deg, check_gait
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-#: One-line help of the command in ``slipgait --help``.
-HELP = "one step of a gait from a point of the section"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -25,10 +25,8 @@ from slipgait.mesh import MIN_VERTICES as MIN_POINTS
 from slipgait.mesh import disk_mesh
 from slipgait.params import check_alpha_deg
 
-__all__ = ["HELP", "add_arguments", "run"]
+__all__ = ["add_arguments", "run"]
 
-#: One-line help of the command in ``slipgait --help``.
-HELP = "one-step maps R and D on a mesh of the disk -> netCDF"
 #: Peak memory of building the mesh, per vertex [bytes] (Qhull's Delaunay: ~860 measured).
 MESH_BYTES_PER_VERTEX = 1024
 

@@ -19,6 +19,8 @@ if config.get("atlas"):
             figure=results_path(figure_name(ATLAS_FIGURE)),
         log:
             results_path(log_name("atlas")),
+        benchmark:
+            results_path(benchmark_name("atlas")),
         params:
             model=dict(config["params"]),
             tolerances=dict(config["tolerances"]),

@@ -25,6 +25,8 @@ rule book:
         "book/_build/html/index.html",
     log:
         results_path(log_name("book")),
+    benchmark:
+        results_path(benchmark_name("book")),
     params:
         # the results folder and the build root (book/ of the working directory)
         results=lambda wildcards: RESULTS,

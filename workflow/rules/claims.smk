@@ -17,6 +17,8 @@ rule claims:
         energy_path(CLAIMS),
     log:
         energy_log("claims"),
+    benchmark:
+        energy_benchmark("claims"),
     params:
         model=model_params,
         tolerances=tolerance_params,

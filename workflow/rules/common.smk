@@ -32,6 +32,7 @@ from slipgait.data.paths import (
     REGIONS,
     TRANSITION_EXAMPLE,
     TRANSITION_FIGURES,
+    benchmark_name,
     chunk_label,
     energy_pattern,
     energy_tag,
@@ -210,6 +211,11 @@ def energy_path(name, energy="{energy}"):
 def energy_log(job, energy="{energy}"):
     """Log file of a job of one energy (slipgait.data.paths.log_name in the energy folder)."""
     return energy_path(log_name(job), energy)
+
+
+def energy_benchmark(job, energy="{energy}"):
+    """Snakemake benchmark file of a job of one energy (wall time, CPU time, memory)."""
+    return energy_path(benchmark_name(job), energy)
 
 
 def results_path(name):

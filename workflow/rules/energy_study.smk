@@ -29,6 +29,8 @@ rule energy_summary:
         energy_path(ENERGY_SUMMARY),
     log:
         energy_log("energy_summary"),
+    benchmark:
+        energy_benchmark("energy_summary"),
     params:
         model=model_params,
         tolerances=tolerance_params,
@@ -52,6 +54,8 @@ rule energy_study:
         figures=[results_path(figure_name(name)) for name in ENERGY_STUDY_FIGURES],
     log:
         results_path(log_name("energy_study")),
+    benchmark:
+        results_path(benchmark_name("energy_study")),
     threads: 1
     resources:
         mem_mb=lambda wildcards, attempt: 1000 * attempt,

@@ -9,6 +9,8 @@ rule region_figures:
         [energy_path(figure_name(name)) for name in REGION_FIGURES],
     log:
         energy_log("region_figures"),
+    benchmark:
+        energy_benchmark("region_figures"),
     params:
         model=model_params,
     threads: 1

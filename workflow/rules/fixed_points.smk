@@ -9,6 +9,8 @@ rule fixed_points:
         figure=energy_path(figure_name(FIXED_POINTS_FIGURE)),
     log:
         energy_log("fixed_points"),
+    benchmark:
+        energy_benchmark("fixed_points"),
     params:
         model=model_params,
         tolerances=tolerance_params,
@@ -39,6 +41,8 @@ rule orbits:
         energy_path(ORBITS),
     log:
         energy_log("orbits"),
+    benchmark:
+        energy_benchmark("orbits"),
     params:
         model=model_params,
         tolerances=tolerance_params,

@@ -6,6 +6,8 @@ rule mesh:
         energy_path(MESH),
     log:
         energy_log("mesh"),
+    benchmark:
+        energy_benchmark("mesh"),
     params:
         model=model_params,
         tolerances=tolerance_params,

@@ -10,6 +10,8 @@ rule regions:
         energy_path(REGIONS),
     log:
         energy_log("regions"),
+    benchmark:
+        energy_benchmark("regions"),
     params:
         model=model_params,
         tolerances=tolerance_params,

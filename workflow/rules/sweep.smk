@@ -10,6 +10,8 @@ rule sweep_chunk:
         energy_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}"),
     log:
         energy_log("sweep_{chunk}"),
+    benchmark:
+        energy_benchmark("sweep_{chunk}"),
     params:
         model=model_params,
         tolerances=tolerance_params,
@@ -33,6 +35,8 @@ rule merge_maps:
         energy_path(MAPS),
     log:
         energy_log("merge_maps"),
+    benchmark:
+        energy_benchmark("merge_maps"),
     params:
         grid=alpha_params,
     threads: 1

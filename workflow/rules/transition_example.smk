@@ -28,6 +28,8 @@ rule transition_example:
         gif=energy_path(figure_name(TRANSITION_FIGURES[2]), BOOK_ENERGY),
     log:
         energy_log("transition_example", BOOK_ENERGY),
+    benchmark:
+        energy_benchmark("transition_example", BOOK_ENERGY),
     params:
         model={**config["params"], "energy": float(config["book_energy"])},
         tolerances=dict(config["tolerances"]),

@@ -34,6 +34,8 @@ rule claim_variants:
         energy_path(CLAIM_VARIANTS, BOOK_ENERGY),
     log:
         energy_log("claim_variants", BOOK_ENERGY),
+    benchmark:
+        energy_benchmark("claim_variants", BOOK_ENERGY),
     params:
         model={**config["params"], "energy": float(config["book_energy"])},
         tolerances=dict(config["tolerances"]),

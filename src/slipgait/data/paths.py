@@ -92,6 +92,8 @@ TRANSITION_EXAMPLE = "transition_example.json"
 CHUNKS_DIR = "chunks"
 FIGURES_DIR = "figures"
 LOGS_DIR = "logs"
+#: Folder of the Snakemake ``benchmark:`` files of a folder of results (one TSV per job).
+BENCHMARKS_DIR = "benchmarks"
 
 #: File names directly in the results folder (results combining every energy).
 ENERGY_STUDY = "energy_study.nc"
@@ -297,6 +299,11 @@ def figure_name(name: str) -> str:
 def log_name(job: str) -> str:
     """Path of a job's log relative to its folder of results: ``logs/{job}.log``."""
     return f"{LOGS_DIR}/{job}.log"
+
+
+def benchmark_name(job: str) -> str:
+    """Path of a job's Snakemake benchmark file relative to its folder: ``benchmarks/{job}.tsv``."""
+    return f"{BENCHMARKS_DIR}/{job}.tsv"
 
 
 def energy_pattern(results_dir: str | Path, name: str, energy: str = "{energy}") -> str:

@@ -14,7 +14,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "slipgait"
 
 #: Rank of each layer; a module may import only modules of its own rank or lower.
 RANKS = {"core": 0, "public": 1, "analyses": 2, "data": 3, "plots": 3, "cli": 4}
-PUBLIC_MODULES = {"__init__", "params", "maps", "memory", "mesh", "motion", "vocabulary"}
+PUBLIC_MODULES = {"__init__", "chains", "params", "maps", "memory", "mesh", "motion", "vocabulary"}
 
 
 def _layer(module: str) -> str:

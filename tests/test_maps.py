@@ -106,6 +106,24 @@ def test_constant_alpha_steps_matches_iterate():
         assert steps[k, 0] == sum(s.ok for s in run)
 
 
+def test_constant_alpha_chains_are_the_grid_count_pair_by_pair():
+    r, vy, alphas = [0.98, 0.97, 0.99], [0.2, -0.1, 0.0], [62.0, 68.0, 75.0]
+    grid = slipgait.constant_alpha_steps("W", r, vy, alphas, 5, P)
+    a_idx, p_idx = np.meshgrid(range(3), range(3), indexing="ij")
+    chains = slipgait.constant_alpha_chains(
+        "W",
+        np.take(r, p_idx.ravel()),
+        np.take(vy, p_idx.ravel()),
+        np.take(alphas, a_idx.ravel()),
+        5,
+        P,
+    )
+    np.testing.assert_array_equal(chains, grid.ravel())
+    assert slipgait.constant_alpha_chains("W", r, vy, alphas, 0, P).tolist() == [0, 0, 0]
+    with pytest.raises(ValueError, match="one value per chain"):
+        slipgait.constant_alpha_chains("W", r, vy, alphas[:2], 5, P)
+
+
 @pytest.mark.parametrize("chunk", [-1, 0, 1.5, True, "8", None])
 def test_sweep_refuses_bad_chunk_sizes(chunk):
     # chunk_points=-1 skipped the kernels and returned uninitialised memory

@@ -16,10 +16,10 @@ Plots stay out of this namespace (it never imports matplotlib)::
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .chains import constant_alpha_chains, constant_alpha_steps
 from .core.outcomes import GAIT_NAMES, OUTCOME_DESCRIPTIONS, OUTCOME_NAMES
 from .maps import (
     StepResult,
-    constant_alpha_steps,
     gait_view,
     iterate,
     step,
@@ -52,6 +52,7 @@ __all__ = [
     "Tolerances",
     "Trajectory",
     "__version__",
+    "constant_alpha_chains",
     "constant_alpha_steps",
     "gait_view",
     "iterate",

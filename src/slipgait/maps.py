@@ -38,7 +38,6 @@ __all__ = [
     "sweep",
     "gait_view",
     "iterate",
-    "constant_alpha_steps",
     "trajectory",
     "gait_code",
     "numba_threads",
@@ -469,42 +468,6 @@ def iterate(
             break
         r, vy = res.r, res.vy
     return results
-
-
-def constant_alpha_steps(
-    gait: str,
-    r: ArrayLike,
-    vy: ArrayLike,
-    alphas_deg: ArrayLike,
-    max_steps: int,
-    params: Params | None = None,
-    tol: Tolerances | None = None,
-) -> NDArray[np.int16]:
-    """Consecutive successful steps of ``gait`` under each constant angle, by simulation.
-
-    Returns
-    -------
-    ndarray of int16, shape (n_alpha, n_point)
-        Steps before the first failure, capped at ``max_steps``.
-    """
-    params = params or Params()
-    tol = tol or Tolerances()
-    if int(max_steps) != max_steps or max_steps < 1:
-        raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
-    rr, vv = _as_1d("r", r), _as_1d("vy", vy)
-    alphas = _alphas_rad(alphas_deg)
-    steps = np.zeros((alphas.size, rr.size), dtype=np.int16)
-    kernels.constant_alpha_steps(
-        gait_code(gait),
-        rr,
-        vv,
-        alphas,
-        params.model_array(),
-        tol.tol_array(),
-        int(max_steps),
-        steps,
-    )
-    return steps
 
 
 def trajectory(

@@ -99,12 +99,12 @@ def test_direct_steps_take_the_best_angle_and_skip_capped_points(monkeypatch):
     calls = []
 
     def fake(gait, r, vy, alphas_deg, max_steps, params, tol):
-        a = int(round(float(alphas_deg[0])))
+        a = np.rint(np.asarray(alphas_deg)).astype(int)
         idx = np.asarray(r, dtype=int)
-        calls.append((a, idx.tolist()))
-        return np.minimum(table[a, idx], max_steps)[None, :].astype(np.int16)
+        calls.extend(zip(a.tolist(), idx.tolist()))
+        return np.minimum(table[a, idx], max_steps).astype(np.int16)
 
-    monkeypatch.setattr(finite_stability, "constant_alpha_steps", fake)
+    monkeypatch.setattr(finite_stability, "constant_alpha_chains", fake)
     first = table > 0
     r = np.arange(3, dtype=float)
     best = regions.max_consecutive_steps_direct(
@@ -113,9 +113,25 @@ def test_direct_steps_take_the_best_angle_and_skip_capped_points(monkeypatch):
     np.testing.assert_array_equal(best, [4, 2, 5])
     assert best.dtype == np.int16
     # point 2 reaches the cap at its first angle and is never simulated again
-    assert sum(2 in idx for _, idx in calls) == 1
+    assert sum(i == 2 for _, i in calls) == 1
     # pairs whose tabulated first step failed are never simulated
-    assert all(first[a, i] for a, idx in calls for i in idx)
+    assert all(first[a, i] for a, i in calls)
+
+
+@pytest.mark.parametrize("gait", GAITS)
+def test_direct_steps_from_the_tabulated_first_step_equal_full_chains(gait):
+    # the sweep's first step is the same simulation as a chain's first step: starting the
+    # chains at the tabulated images must not change a single count
+    params, tol = slipgait.Params(), slipgait.Tolerances()
+    mesh = disk_mesh(params, 150)
+    r, vy = mesh["r"].values, mesh["vy"].values
+    alphas = np.linspace(60.0, 80.0, 5)
+    table = OneStepTable.from_sweep(slipgait.sweep(r, vy, alphas, params, tol), gait, alphas, r, vy)
+    args = (gait, r, vy, alphas, table.success, 6, params, tol)
+    full = regions.max_consecutive_steps_direct(*args)
+    from_image = regions.max_consecutive_steps_direct(*args, first_image=(table.r, table.vy))
+    np.testing.assert_array_equal(from_image, full)
+    assert full.max() > 1  # some chains go beyond the tabulated step
 
 
 def test_transition_angle_picks_the_most_viable_landing():

@@ -12,7 +12,7 @@ from .one_step import double_support_map, gait_map, running_map
 from .section import disk_radius_squared, section_state
 from .sweeps import (
     MAX_SEGMENTS,
-    constant_alpha_steps,
+    constant_alpha_chains,
     map_elementwise,
     sweep_double_support,
     sweep_running,
@@ -26,7 +26,7 @@ __all__ = [
     "FAMILY_DOUBLE_SUPPORT",
     "FAMILY_RUNNING",
     "MAX_SEGMENTS",
-    "constant_alpha_steps",
+    "constant_alpha_chains",
     "disk_radius_squared",
     "double_support_map",
     "gait_map",

@@ -2,8 +2,8 @@
 
 Elementwise steps, the (angle x point) sweeps of R_alpha and D_alpha, which
 integrate the alpha-independent first stance once per point, and the count of
-consecutive steps under a constant angle. Each parallel kernel loops over
-points with ``prange`` and writes into caller-allocated arrays.
+consecutive steps under a constant angle (one chain per point and angle). Each
+parallel kernel loops with ``prange`` and writes into caller-allocated arrays.
 """
 
 import numpy as np
@@ -204,26 +204,27 @@ def sweep_double_support(r, vy, alphas, model, tol, out, outcome):
 
 
 @njit(parallel=True, cache=True)
-def constant_alpha_steps(gait, r, vy, alphas, model, tol, max_steps, steps):
-    """Consecutive successful ``gait`` steps under each constant angle, capped at max_steps.
+def constant_alpha_chains(gait, r, vy, alpha, model, tol, max_steps, steps):
+    """Consecutive successful ``gait`` steps from each (r[i], vy[i]) under its own alpha[i].
 
-    ``steps`` (n_alpha, n_point) int16 is written for every point and angle.
+    One chain per triple, so that the chains of many angles and points share one
+    parallel loop (a caller shuffles them to spread long chains over the threads).
+    ``steps`` (n,) int16 is written for every triple, capped at ``max_steps`` (0 is
+    allowed: nothing is simulated).
     """
-    n_point = r.shape[0]
-    n_alpha = alphas.shape[0]
-    for j in prange(n_point):
+    n = r.shape[0]
+    for i in prange(n):
         rec = np.empty((0, N_SAMPLE))
         count = np.zeros(1, dtype=np.int64)
         out = np.empty(N_OUT)
-        for i in range(n_alpha):
-            rr = r[j]
-            vv = vy[j]
-            n = 0
-            while n < max_steps:
-                code = gait_map(gait, rr, vv, alphas[i], model, tol, out, rec, count, 0.0, 0.0, 0.0)
-                if code != SUCCESS:
-                    break
-                rr = out[OUT_R]
-                vv = out[OUT_VY]
-                n += 1
-            steps[i, j] = n
+        rr = r[i]
+        vv = vy[i]
+        k = 0
+        while k < max_steps:
+            code = gait_map(gait, rr, vv, alpha[i], model, tol, out, rec, count, 0.0, 0.0, 0.0)
+            if code != SUCCESS:
+                break
+            rr = out[OUT_R]
+            vv = out[OUT_VY]
+            k += 1
+        steps[i] = k

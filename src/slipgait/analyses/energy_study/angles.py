@@ -11,7 +11,8 @@ import xarray as xr
 from slipgait.analyses.energy_study.sizes import cap_of, check_labels
 from slipgait.analyses.table import OneStepTable, same_points
 from slipgait.analyses.terms import at_cap
-from slipgait.maps import constant_alpha_steps, numba_threads
+from slipgait.chains import constant_alpha_steps
+from slipgait.maps import numba_threads
 from slipgait.params import Params, Tolerances
 from slipgait.vocabulary import GAITS
 

@@ -70,7 +70,10 @@ def _gait_regions(
     table = OneStepTable.from_maps(maps, gait)
     success = table.success
     width, wmin, wmax = viability_windows(alphas, success)
-    steps = max_consecutive_steps_direct(gait, r, vy, alphas, success, max_steps, params, tol)
+    # the chains start from the tabulated first step (the same simulation, done once)
+    steps = max_consecutive_steps_direct(
+        gait, r, vy, alphas, success, max_steps, params, tol, first_image=(table.r, table.vy)
+    )
     rh_img, vyh_img = table.hat_images(params)
     per_alpha = iterate_table(locator, table, params, max_steps)
     steps_interp = per_alpha.max(axis=0) if per_alpha.size else np.zeros_like(steps)
@@ -191,7 +194,8 @@ def compute_regions(
     params : slipgait.Params
         Model parameters (the maps' energy).
     tol : slipgait.Tolerances
-        Integrator tolerances for the direct simulations.
+        Integrator tolerances of the maps, used for the direct simulations too (the
+        finite-stability chains start from the tabulated first step).
     max_steps : int
         Cap of the finite-stability count (the paper: 25) [-].
     threads : int

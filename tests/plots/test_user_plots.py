@@ -22,6 +22,7 @@ from slipgait.plots.style import LABELS, SEQUENTIAL_CMAP, gait_color, label  # n
 from slipgait.plots.trajectory import (  # noqa: E402
     CHART_STYLE,
     animate,
+    frame_times,
     plot_com_path,
     plot_energy,
     plot_forces,
@@ -132,7 +133,9 @@ def test_plot_iterates_arrows_follow_the_steps_in_gait_colours():
     assert to_rgba(arrows[0].arrow_patch.get_edgecolor()) == to_rgba(gait_color("W"))
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "walking (W)" in legend and "start" in legend
-    assert any(steps[-1].outcome_name in t for t in legend)
+    # the failure in words, not its code name
+    assert any(steps[-1].outcome_name.replace("_", " ") in t for t in legend)
+    assert not any("_" in t for t in legend)
 
 
 def test_plot_iterates_takes_arrays_and_hat_coordinates():
@@ -223,11 +226,18 @@ def test_animate_interpolates_to_a_fixed_frame_rate(run, tmp_path):
     anim = animate(run, fps=20, speed=0.5, ax=ax)
     assert isinstance(anim, mpl_animation.FuncAnimation)
     frames = anim._func
-    step = np.diff(frames.times)
-    np.testing.assert_allclose(step[:-1], 0.5 / 20)  # evenly spaced in simulated time
-    assert frames.times[-1] == run.t[-1]
-    assert len(frames.times) == len(np.arange(run.t[0], run.t[-1], 0.025)) + 1  # + the end
+    # every frame one interval of simulated time after the last, the end within one interval
+    np.testing.assert_allclose(np.diff(frames.times), 0.5 / 20, rtol=1e-12, atol=0.0)
+    assert frames.times[0] == run.t[0] and 0.0 <= run.t[-1] - frames.times[-1] < 0.025
+    assert anim._interval == pytest.approx(1000.0 / 20)  # 20 frames per second of animation
+    # the trajectory's samples are not evenly spaced (chart switches are sampled exactly)
+    assert np.ptp(np.diff(run.t)) > 1e-6
     assert ax.get_xlabel() == label("x") and ax.get_ylabel() == label("y")
+    assert ax.get_xlabel().endswith("[m]") and ax.get_ylabel().endswith("[m]")
+    assert ax.get_aspect() == 1.0  # equal scale in x and y
+    # the ground: a line across the axes (axes coordinates 0 to 1) at y = 0
+    ground = [ln for ln in ax.lines if [list(d) for d in ln.get_data()] == [[0, 1], [0, 0]]]
+    assert ground, "the ground line y = 0 is drawn"
     # in flight no leg is on the ground, the swing leg is held at the angle of attack
     j = int(np.flatnonzero(run.chart[frames.i] == 0)[0])
     frames(j)
@@ -256,6 +266,18 @@ def test_animate_in_double_stance_draws_both_legs_to_the_feet(walk):
     assert lo < walk.x.min() and hi > walk.x.max()  # window=None shows the whole path
     with pytest.raises(ValueError, match="positive"):
         animate(walk, fps=0)
+    with pytest.raises(ValueError, match="duration"):
+        animate(walk, duration=-1.0)
+
+
+def test_frame_times_are_even_for_a_given_rate_or_duration(walk):
+    times = frame_times(walk, fps=30)
+    np.testing.assert_allclose(np.diff(times), 1 / 30, rtol=1e-12, atol=0.0)
+    assert times[0] == walk.t[0] and 0.0 <= walk.t[-1] - times[-1] < 1 / 30
+    # the whole path in 4 s of animation at 25 frames per second: 100 intervals
+    times = frame_times(walk, fps=25, duration=4.0)
+    assert times.size == 101 and times[-1] == pytest.approx(walk.t[-1])
+    np.testing.assert_allclose(np.diff(times), walk.t[-1] / 100, rtol=1e-9)
 
 
 def test_helpers_return_axes(walk, mesh):

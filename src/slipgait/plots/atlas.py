@@ -24,7 +24,7 @@ from slipgait.plots.style import gait_color, gait_title, label
 __all__ = ["plot_atlas", "plot_atlas_plane", "plot_spectral_margins"]
 
 #: Shown per axis: the factor from the dataset's unit to the plotted one, and the label.
-_AXIS_UNITS = {"k": (1e-3, "leg stiffness $k$ [kN/m]"), "energy": (1.0, label("energy"))}
+_AXIS_UNITS = {"k": (1e-3, label("k_kN")), "energy": (1.0, label("energy"))}
 #: The paper's leg stiffness [N/m] and energy [J] (Params defaults, Table I), marked.
 _PAPER = {"k": Params().k, "energy": Params().energy}
 #: Minimal drawn width of a self-stable range [degree], so that sub-grid windows show.
@@ -135,14 +135,15 @@ def plot_atlas(ds: xr.Dataset) -> Figure:
     for ax, axis in zip(axs, axes_present, strict=False):
         handles = plot_atlas_plane(ax, ds, axis)
         if axis == "k":
-            ax.set_title(f"E = {float(ds.attrs.get('k_plane_energy', np.nan)):g} J")
+            energy = float(ds.attrs.get("k_plane_energy", np.nan))
+            ax.set_title(f"Leg stiffness varied at E = {energy:g} J")
         else:
             k = float(ds.attrs.get("energy_plane_k", np.nan))
-            ax.set_title(f"k = {k / 1e3:g} kN/m")
+            ax.set_title(f"Energy varied at k = {k / 1e3:g} kN/m")
         _mark_paper(ax, axis)
     if handles:
         fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=9)
-    fig.suptitle("self-stable symmetric gaits (filled: spectral radius < 1)")
+    fig.suptitle("Self-stable symmetric gaits (filled: spectral radius < 1)")
     fig.set_layout_engine("tight", rect=(0, 0.07, 1, 1))
     return fig
 
@@ -178,7 +179,7 @@ def plot_spectral_margins(ds: xr.Dataset) -> Figure:
         ax.axhline(1.0, color="0.3", lw=0.8, ls=":")
         ax.set_yscale("log")
         ax.set_xlabel(xlabel)
-        ax.set_ylabel(r"smallest spectral radius over $\alpha$ [-]")
+        ax.set_ylabel(label("min_spectral_radius"))
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
     fig.set_layout_engine("tight")

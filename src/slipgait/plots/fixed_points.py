@@ -10,7 +10,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from numpy.typing import NDArray
 
-from slipgait.plots.style import GAIT_COLORS, label
+from slipgait.plots.style import FIXED_POINT_STYLES, GAIT_COLORS, gait_title, label
 
 __all__ = ["plot_fixed_points"]
 
@@ -46,11 +46,11 @@ def _draw_gait(ax_r, ax_rho, alpha: NDArray, sub: xr.Dataset, colour: str) -> No
         for ax, y in ((ax_r, r), (ax_rho, np.where(np.isfinite(r), rho[b], np.nan))):
             runs, single = _styled_segments(alpha, y, st)
             for a, v, is_stable in runs:
-                ax.plot(
-                    a, v, color=colour, lw=1.8 if is_stable else 1.2, ls="-" if is_stable else "--"
-                )
+                style = FIXED_POINT_STYLES["stable" if is_stable else "unstable"]
+                ax.plot(a, v, color=colour, lw=style["lw"], ls=style["ls"])
             for k in single:
-                ax.plot(alpha[k], y[k], "o" if st[k] else "x", color=colour, ms=3)
+                style = FIXED_POINT_STYLES["stable" if st[k] else "unstable"]
+                ax.plot(alpha[k], y[k], style["marker"], color=colour, ms=3)
 
 
 def plot_fixed_points(ds: xr.Dataset) -> Figure:
@@ -81,18 +81,20 @@ def plot_fixed_points(ds: xr.Dataset) -> Figure:
     ax_rho.axhline(1.0, color="0.3", lw=0.8, ls=":")
     ax_rho.set_yscale("log")
     ax_rho.set_ylim(bottom=0.7)
-    ax_r.set_ylabel("$r^*$ [m]")
-    ax_rho.set_ylabel(r"spectral radius $\max|\lambda|$ [-]")
+    ax_r.set_ylabel(label("r_star"))
+    ax_rho.set_ylabel(label("spectral_radius"))
     ax_rho.set_xlabel(label("alpha"))
     energy = ds.attrs.get("param_energy")
-    title = "symmetric fixed points on $v_y = 0$"
-    ax_r.set_title(f"{title}, E = {energy:g} J" if energy is not None else title)
+    title = "Symmetric fixed points on $v_y = 0$"
+    ax_r.set_title(f"{title} (E = {energy:g} J)" if energy is not None else title)
     handles = [
-        Line2D([], [], color=GAIT_COLORS[g], lw=1.8, label=g) for g in gaits if g in GAIT_COLORS
+        Line2D([], [], color=GAIT_COLORS[g], lw=1.8, label=gait_title(g))
+        for g in gaits
+        if g in GAIT_COLORS
     ]
     handles += [
-        Line2D([], [], color="0.3", lw=1.8, ls="-", label="stable"),
-        Line2D([], [], color="0.3", lw=1.2, ls="--", label="unstable"),
+        Line2D([], [], color="0.3", lw=s["lw"], ls=s["ls"], marker=s["marker"], ms=3, label=name)
+        for name, s in FIXED_POINT_STYLES.items()
     ]
     ax_r.legend(handles=handles, loc="best", fontsize=8, ncol=2)
     ax_r.grid(alpha=0.3)

@@ -187,7 +187,7 @@ def finite_stability_figure(
         n_cap = int(np.sum(steps >= cap))
         ax.set_title(f"{gait_title(gait)}: mean {mean:.1f} steps, {n_cap} at cap")
     cb = fig.colorbar(im, ax=list(axes), shrink=0.9, ticks=_ticks(cap))
-    cb.set_label(f"{label('steps')} (cap {cap})")
+    cb.set_label(label("steps", note=f"cap {cap}"))
     cap_line = Line2D(
         [],
         [],

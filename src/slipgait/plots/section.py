@@ -31,7 +31,15 @@ from matplotlib.tri import Triangulation
 
 from slipgait.maps import StepResult
 from slipgait.params import Params
-from slipgait.plots.style import LABELS, LINE_COLORS, SEQUENTIAL_CMAP, gait_color, gait_title, label
+from slipgait.plots.style import (
+    LABELS,
+    LINE_COLORS,
+    SEQUENTIAL_CMAP,
+    gait_color,
+    gait_title,
+    label,
+    unit_text,
+)
 from slipgait.vocabulary import Gait, GaitPair
 
 __all__ = ["draw_disk", "plot_iterates", "plot_region"]
@@ -122,7 +130,8 @@ def _colorbar_label(da: xr.DataArray, variable: str | None) -> str:
         return LABELS[name]
     long_name = da.attrs.get("long_name", name or "")
     units = da.attrs.get("units")
-    return f"{long_name} [{units}]" if units else str(long_name)
+    # the package's one spelling of units: "[m/s]", "[°]", "[-]"
+    return f"{long_name} [{unit_text(units)}]" if units is not None else str(long_name)
 
 
 def plot_region(
@@ -285,7 +294,14 @@ def plot_iterates(
     if failure:
         ax.plot(r[-1], vy[-1], "x", color="k", ms=9, mew=2, zorder=5)
         handles.append(
-            Line2D([], [], color="k", marker="x", ls="", label=f"next step fails: {failure}")
+            Line2D(
+                [],
+                [],
+                color="k",
+                marker="x",
+                ls="",
+                label=f"next step fails: {failure.replace('_', ' ')}",
+            )
         )
     if handles:
         ax.legend(handles=handles, fontsize=8, loc="upper left")  # a corner outside the disk

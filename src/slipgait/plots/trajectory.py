@@ -26,20 +26,26 @@ from matplotlib.lines import Line2D
 
 from slipgait.core.outcomes import CHART_DOUBLE_STANCE, CHART_FLIGHT, CHART_SINGLE_STANCE
 from slipgait.motion import Trajectory
-from slipgait.plots.style import gait_color, label
+from slipgait.plots.style import (
+    CHART_COLORS,
+    ENERGY_COLORS,
+    LEG_COLORS,
+    gait_color,
+    gait_title,
+    label,
+)
+from slipgait.vocabulary import Gait
 
-__all__ = ["CHART_STYLE", "animate", "plot_com_path", "plot_energy", "plot_forces"]
+__all__ = ["CHART_STYLE", "animate", "frame_times", "plot_com_path", "plot_energy", "plot_forces"]
 
-#: Colour and legend text of each chart of the path (greys and purple: no gait colour).
+#: Colour (:data:`slipgait.plots.style.CHART_COLORS`) and legend text of each chart.
 CHART_STYLE: dict[int, tuple[str, str]] = {
-    CHART_FLIGHT: ("0.6", "flight"),
-    CHART_SINGLE_STANCE: ("k", "single stance"),
-    CHART_DOUBLE_STANCE: ("#CC79A7", "double stance"),
+    CHART_FLIGHT: (CHART_COLORS[CHART_FLIGHT], "flight"),
+    CHART_SINGLE_STANCE: (CHART_COLORS[CHART_SINGLE_STANCE], "single stance"),
+    CHART_DOUBLE_STANCE: (CHART_COLORS[CHART_DOUBLE_STANCE], "double stance"),
 }
 
-# Okabe-Ito orange and blue for the two legs, distinct from the chart colours
-_LEG_COLORS = {"front": "#E69F00", "back": "#0072B2", "total": "k"}
-_FORCE_UNITS = {"N": "[N]", "body weights": "[body weights]", "bw": "[body weights]"}
+_FORCE_LABELS = {"N": "force_N", "body weights": "force_bw", "bw": "force_bw"}
 _COMPONENT = {"x": ("horizontal", "--"), "y": ("vertical", "-")}
 
 
@@ -97,7 +103,14 @@ def plot_com_path(tr: Trajectory, ax: Axes | None = None, feet: bool = True) -> 
             g = _step_gait(tr, k)
             ax.plot(tr.x[idx], tr.y[idx], "o", ms=5, color=gait_color(g) if g else "k", zorder=4)
         extra += [
-            Line2D([], [], color=gait_color(g), marker="o", ls="", label=f"S, next step {g}")
+            Line2D(
+                [],
+                [],
+                color=gait_color(g),
+                marker="o",
+                ls="",
+                label=f"S, next step {gait_title(g)}",
+            )
             for g in dict.fromkeys(g for g in tr.gaits if g)
         ]
     ax.autoscale_view()
@@ -154,7 +167,7 @@ def plot_forces(
     _shade_double_stance(ax, tr)
     for comp in components:
         words, ls = _COMPONENT[comp]
-        for name, color in zip(names, (_LEG_COLORS["front"], _LEG_COLORS["back"]), strict=True):
+        for name, color in zip(names, (LEG_COLORS["leg1"], LEG_COLORS["leg2"]), strict=True):
             text = f"leg {name[-1]}" if by == "leg" else f"{name} leg"
             ax.plot(
                 tr.t, forces[f"{name}_{comp}"], ls=ls, color=color, lw=1.4, label=f"{text}, {words}"
@@ -164,13 +177,13 @@ def plot_forces(
                 tr.t,
                 forces[comp],
                 ls=ls,
-                color=_LEG_COLORS["total"],
+                color=LEG_COLORS["total"],
                 lw=0.7,
                 label=f"both legs, {words}",
             )
     ax.axhline(0.0, color="0.5", lw=0.6)
     ax.set_xlabel(label("t"))
-    ax.set_ylabel(f"ground reaction force {_FORCE_UNITS[unit]}")
+    ax.set_ylabel(label(_FORCE_LABELS[unit]))
     ax.legend(fontsize=8, ncol=2, loc="best")
     return ax
 
@@ -188,20 +201,68 @@ def plot_energy(tr: Trajectory, ax: Axes | None = None) -> Axes:
     ax = _axes(ax, (8.0, 3.2))
     _shade_double_stance(ax, tr)
     base = float(np.min(tr.potential_energy))
-    ax.plot(tr.t, tr.kinetic_energy, color="#009E73", label="kinetic")
+    ax.plot(tr.t, tr.kinetic_energy, color=ENERGY_COLORS["kinetic"], label="kinetic")
     ax.plot(
-        tr.t, tr.potential_energy - base, color="#56B4E9", label=f"gravitational − {base:.0f} J"
+        tr.t,
+        tr.potential_energy - base,
+        color=ENERGY_COLORS["gravitational"],
+        label=f"gravitational − {base:.0f} J",
     )
-    for n, color in ((0, _LEG_COLORS["front"]), (1, _LEG_COLORS["back"])):
+    for n in (0, 1):
         # per physical leg (continuous), not per role (which swaps at every touchdown)
         elastic = np.where(tr.front_leg == n, tr.elastic_energy_front, 0.0)
         elastic += np.where(tr.back_leg == n, tr.elastic_energy_back, 0.0)
+        color = ENERGY_COLORS[f"elastic_leg{n + 1}"]
         ax.plot(tr.t, elastic, color=color, label=f"elastic, leg {n + 1}")
-    ax.plot(tr.t, tr.total_energy - base, color="k", lw=0.8, label=f"total − {base:.0f} J")
+    ax.plot(
+        tr.t,
+        tr.total_energy - base,
+        color=ENERGY_COLORS["total"],
+        lw=0.8,
+        label=f"total − {base:.0f} J",
+    )
     ax.set_xlabel(label("t"))
     ax.set_ylabel(label("energy"))
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # lines fill the panel
     return ax
+
+
+def frame_times(
+    tr: Trajectory, fps: float = 30.0, speed: float = 1.0, duration: float | None = None
+) -> np.ndarray:
+    """Evenly spaced frame times of an animation of ``tr`` [s of simulated time].
+
+    Parameters
+    ----------
+    tr : Trajectory
+        From :func:`slipgait.trajectory`.
+    fps : float
+        Frames per second of the animation [1/s].
+    speed : float
+        Simulated seconds per second of animation (1: real time; 0.25: slow motion).
+    duration : float, optional
+        Length of the animation [s]; overrides ``speed`` (the whole path in that time).
+
+    Returns
+    -------
+    ndarray
+        ``t[0] + j * speed / fps`` for every frame j up to the end of the path: one interval
+        apart, whatever the sampling of the trajectory (the last frame lies within one interval
+        of the end).
+    """
+    if tr.t.size < 2:
+        raise ValueError("the trajectory has fewer than two samples: nothing to animate")
+    span = float(tr.t[-1] - tr.t[0])
+    if duration is not None:
+        if not duration > 0:
+            raise ValueError(f"duration must be positive, got {duration!r}")
+        speed = span / duration
+    if not (fps > 0 and speed > 0):
+        raise ValueError(f"fps and speed must be positive, got {fps!r} and {speed!r}")
+    interval = speed / fps
+    # the 1e-9 keeps the end frame when the span is a whole number of intervals
+    n = int(np.floor(span / interval + 1e-9)) + 1
+    return tr.t[0] + interval * np.arange(n)
 
 
 class _Frames:
@@ -211,6 +272,7 @@ class _Frames:
         self, ax: Axes, tr: Trajectory, times: np.ndarray, window: float | None, trail: float
     ):
         self.ax, self.tr, self.times, self.window, self.trail = ax, tr, times, window, trail
+        # positions between the dense samples of the path, linearly interpolated
         self.x = np.interp(times, tr.t, tr.x)
         self.y = np.interp(times, tr.t, tr.y)
         # the sample at or before each frame gives chart, feet and step (piecewise constant)
@@ -222,14 +284,8 @@ class _Frames:
         (self.body,) = ax.plot([], [], "o", color="k", ms=10, zorder=5)
         self.text = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=8)
 
-    def __call__(self, j: int):
-        tr, i = self.tr, int(self.i[j])
-        x, y, chart, k = self.x[j], self.y[j], int(tr.chart[i]), int(tr.step[i])
-        gait = _step_gait(tr, k)
-        self.body.set_data([x], [y])
-        color = gait_color(gait) if gait else "tab:gray"
-        for line in (self.front, self.back, self.swing):
-            line.set_color(color)
+    def _legs(self, i: int, x: float, y: float, chart: int, k: int) -> None:
+        tr = self.tr
         on = chart != CHART_FLIGHT and np.isfinite(tr.foot[i])
         self.front.set_data(([tr.foot[i], x], [0.0, y]) if on else ([], []))
         two = chart == CHART_DOUBLE_STANCE and np.isfinite(tr.back_foot[i])
@@ -240,16 +296,35 @@ class _Frames:
             self.swing.set_data([x, x + r0 * np.cos(a)], [y, y - r0 * np.sin(a)])
         else:
             self.swing.set_data([], [])
+
+    def __call__(self, j: int):
+        tr, i = self.tr, int(self.i[j])
+        x, y, chart, k = self.x[j], self.y[j], int(tr.chart[i]), int(tr.step[i])
+        gait = _step_gait(tr, k)
+        self.body.set_data([x], [y])
+        color = gait_color(gait) if gait else "0.5"
+        for line in (self.front, self.back, self.swing):
+            line.set_color(color)
+        self._legs(i, x, y, chart, k)
         # the trail follows the samples (exact chart switches), ending at the body
         lo = np.searchsorted(tr.t, self.times[j] - self.trail)
         self.path.set_data(np.append(tr.x[lo : i + 1], x), np.append(tr.y[lo : i + 1], y))
         if self.window is not None:
             self.ax.set_xlim(x - self.window / 2, x + self.window / 2)
-        step = f"step {k + 1}: {gait}" if gait else f"step {k + 1}"
+        step = f"step {k + 1}: {Gait.parse(gait).title}" if gait else f"step {k + 1}"
         if k < len(tr.alphas_deg):
             step += f", α = {tr.alphas_deg[k]:.2f}°"
         self.text.set_text(f"t = {self.times[j]:.2f} s   {step}")
         return self.front, self.back, self.swing, self.path, self.body, self.text
+
+
+def _gait_legend(ax: Axes, tr: Trajectory) -> None:
+    gaits = list(dict.fromkeys(g for g in tr.gaits if g))
+    handles = [
+        Line2D([], [], color=gait_color(g), lw=2.2, label=Gait.parse(g).title) for g in gaits
+    ]
+    if handles:
+        ax.legend(handles=handles, fontsize=7, loc="upper right", ncol=len(handles))
 
 
 def animate(
@@ -259,13 +334,15 @@ def animate(
     ax: Axes | None = None,
     window: float | None = 3.0,
     trail: float = 2.0,
+    duration: float | None = None,
 ) -> animation.FuncAnimation:
     """Animation of the body and legs along any trajectory.
 
-    The samples are interpolated to frames evenly spaced in time, so the motion plays
-    smoothly whatever the sampling interval of the trajectory. Legs on the ground are
-    solid lines from the feet to the body, the swing leg held at the angle of attack is
-    dashed; colours are the gait of the current step.
+    The trajectory's dense samples are interpolated to frames evenly spaced in time
+    (:func:`frame_times`), so the motion plays smoothly at ``fps`` whatever the sampling
+    interval of the trajectory. Legs on the ground are solid lines from the feet to the body,
+    the swing leg held at the angle of attack is dashed; colours are the gait of the current
+    step. The axes are x [m] and y [m] at equal scale, with the ground line y = 0.
 
     Parameters
     ----------
@@ -281,6 +358,8 @@ def animate(
         Width of the view that follows the body [m]; None shows the whole path.
     trail : float
         Length of the drawn path behind the body [s of simulated time].
+    duration : float, optional
+        Length of the animation [s]; overrides ``speed``.
 
     Returns
     -------
@@ -288,12 +367,7 @@ def animate(
         ``.save("walk.gif", writer="pillow")``, ``.to_jshtml()`` in a notebook; the figure
         is ``anim._fig`` (also ``ax.figure`` of a given ``ax``).
     """
-    if tr.t.size < 2:
-        raise ValueError("the trajectory has fewer than two samples: nothing to animate")
-    if not (fps > 0 and speed > 0):
-        raise ValueError(f"fps and speed must be positive, got {fps!r} and {speed!r}")
-    times = np.arange(tr.t[0], tr.t[-1], speed / fps)
-    times = np.append(times, tr.t[-1]) if times[-1] < tr.t[-1] else times
+    times = frame_times(tr, fps, speed, duration)
     ax = _axes(ax, (7.0, 3.0))
     ax.set_aspect("equal")
     ax.axhline(0.0, color="0.3", lw=1.2)
@@ -302,6 +376,7 @@ def animate(
         ax.set_xlim(np.nanmin(tr.x) - 0.6, np.nanmax(tr.x) + 0.8)
     ax.set_xlabel(label("x"))
     ax.set_ylabel(label("y"))
+    _gait_legend(ax, tr)
     frames = _Frames(ax, tr, times, window, trail)
     return animation.FuncAnimation(
         ax.figure, frames, frames=times.size, interval=1000.0 / fps, blit=False

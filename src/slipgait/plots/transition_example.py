@@ -2,7 +2,10 @@
 and an animation of the legs, drawn from the records of
 :func:`slipgait.analyses.transition_example.analyse`.
 
-No backend is selected here (the workflow script selects Agg).
+Each ``*_figure`` function returns the figure, each ``plot_*`` function writes it to a PNG;
+:func:`animate_transition` writes the animation (:func:`slipgait.plots.trajectory.animate`)
+as a GIF. Titles name the examples in words. No backend is selected here (the workflow
+script selects Agg).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import matplotlib.animation as animation
 import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
+from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.tri import Triangulation
@@ -26,31 +30,60 @@ from slipgait.analyses.transition_example import transitions
 from slipgait.data.io import atomic_path, save_figure
 from slipgait.maps import Trajectory, trajectory
 from slipgait.params import Params, Tolerances
-from slipgait.plots.style import GAIT_COLORS, gait_color, label
+from slipgait.plots.style import GAIT_COLORS, LINE_COLORS, gait_color, label
+from slipgait.plots.trajectory import CHART_STYLE, animate
 from slipgait.vocabulary import GAITS, Gait
 
-__all__ = ["animate_transition", "plot_transition_sequence", "plot_transition_timeseries"]
+__all__ = [
+    "animate_transition",
+    "plot_transition_sequence",
+    "plot_transition_timeseries",
+    "record_title",
+    "transition_animation",
+    "transition_sequence_figure",
+    "transition_timeseries_figure",
+]
 
 _BACKGROUND_GAITS = (Gait.R.name, Gait.GR.name, Gait.W.name)  # the paper's panel order
-_CHART_STYLE = {
-    0: ("0.55", "flight"),
-    1: ("k", "single stance"),
-    2: ("tab:purple", "double stance"),
+_V_TEX = f"{VIABILITY_THRESHOLD:g}°"
+
+#: The examples of the analysis in words (the records' ``name``).
+_RECORD_TITLES = {
+    "paper_printed": "The paper's sequence as printed",
+    "paper_corrected": "The paper's sequence, one angle corrected",
+    "paper_corrected_direct": "The corrected sequence, found by direct simulation",
+    "constructed": "A constructed example",
 }
-_LEG_COLOR = "tab:orange"
+#: The records' ``method`` in words.
+_METHOD_WORDS = {"interpolation": "mesh interpolation", "simulation": "direct simulation"}
+
+#: Frames per second of the GIF: 25 is a whole number of the format's 1/100 s delays.
+GIF_FPS = 25
+_DT = 0.002  # sampling interval of the simulated path the animation is resampled from [s]
+
+
+def record_title(rec: dict[str, Any]) -> str:
+    """The example of a record in words: ``"A constructed example"``."""
+    name = str(rec.get("name", ""))
+    return _RECORD_TITLES.get(name, name.replace("_", " ").capitalize())
+
+
+def _words(text: str) -> str:
+    """An outcome name (``"liftoff_before_section"``) in words."""
+    return str(text).replace("_", " ")
 
 
 def _disk_frame(ax, params: Params) -> None:
     t = np.linspace(0.0, 2.0 * np.pi, 721)
     r, vy = params.from_hat(params.L * np.cos(t), params.L * np.sin(t))
-    ax.plot(r, vy, color="0.2", lw=1.0)
-    ax.axvline(params.r0, color="0.4", lw=0.8, ls=":")
+    ax.plot(r, vy, color=LINE_COLORS["disk"], lw=1.0)
+    ax.axvline(params.r0, color=LINE_COLORS["r0"], lw=0.8, ls=":")
     ax.set_xlabel(label("r"))
     ax.set_ylabel(label("vy"))
 
 
 def _regions_background(ax, regions: xr.Dataset, mesh: xr.Dataset, legend: bool) -> None:
-    """V(2 degree) shaded and the self-stable set (step cap) dotted, per gait."""
+    """V(2 degree) shaded and outlined, and the self-stable set (step cap) dotted, per gait."""
     tri = Triangulation(
         np.asarray(mesh["r"].values, dtype=np.float64),
         np.asarray(mesh["vy"].values, dtype=np.float64),
@@ -59,26 +92,24 @@ def _regions_background(ax, regions: xr.Dataset, mesh: xr.Dataset, legend: bool)
     cap = int(regions.attrs.get("max_steps", int(np.max(regions["steps"].values))))
     handles = []
     for gait in _BACKGROUND_GAITS:
+        colour = gait_color(gait)
         v = np.nan_to_num(np.asarray(regions["viability"].sel(gait=gait).values, float), nan=-1.0)
         if v.max() >= VIABILITY_THRESHOLD:
-            ax.tricontourf(
-                tri, v, levels=[VIABILITY_THRESHOLD, 1e9], colors=[gait_color(gait)], alpha=0.18
-            )
+            ax.tricontourf(tri, v, levels=[VIABILITY_THRESHOLD, 1e9], colors=[colour], alpha=0.18)
+            if v.min() < VIABILITY_THRESHOLD:
+                # the outline in full colour: faint shades alone are hard to tell apart
+                ax.tricontour(tri, v, levels=[VIABILITY_THRESHOLD], colors=[colour], linewidths=0.8)
         steps = np.asarray(regions["steps"].sel(gait=gait).values, dtype=np.float64)
         if steps.max() >= cap > steps.min():
             ax.tricontour(
-                tri,
-                steps,
-                levels=[cap - 0.5],
-                colors=[gait_color(gait)],
-                linestyles=":",
-                linewidths=1.2,
+                tri, steps, levels=[cap - 0.5], colors=[colour], linestyles=":", linewidths=1.2
             )
         handles.append(
             Patch(
-                color=gait_color(gait),
-                alpha=0.3,
-                label=f"$V^{{{gait}}}({VIABILITY_THRESHOLD:g}°)$",
+                facecolor=colour,
+                edgecolor=colour,
+                alpha=0.35,
+                label=f"{Gait.parse(gait).title}: $V({_V_TEX})$",
             )
         )
     if legend:
@@ -120,20 +151,17 @@ def _draw_path(ax, r0, vy0, states, gaits, style="-", numbers=True, alpha=1.0) -
 def _sequence_title(rec: dict[str, Any]) -> str:
     fail = rec.get("failure")
     tail = (
-        f"direct simulation fails at step {fail['step']} ({fail['outcome']})"
+        f"direct simulation fails at step {fail['step']} ({_words(fail['outcome'])})"
         if fail
         else f"direct simulation completes {rec['completed_steps']} steps"
     )
-    return f"{rec['name']} ({rec['method']}, {rec['method_steps']} steps)\n{tail}"
+    method = _METHOD_WORDS.get(rec["method"], _words(rec["method"]))
+    return f"{record_title(rec)}\n{rec['method_steps']} steps by {method}\n{tail}"
 
 
-def plot_transition_sequence(
-    records: Sequence[dict[str, Any]],
-    regions: xr.Dataset,
-    mesh: xr.Dataset,
-    params: Params,
-    path: str | Path,
-) -> Path:
+def transition_sequence_figure(
+    records: Sequence[dict[str, Any]], regions: xr.Dataset, mesh: xr.Dataset, params: Params
+) -> Figure:
     """The paper's Fig. Transition: section paths over the shaded V(2 degree) regions.
 
     One panel per record: the path of the record's method (solid, numbered, the start point is
@@ -148,12 +176,10 @@ def plot_transition_sequence(
         Regions dataset (``viability``, ``steps`` per gait) and its mesh.
     params : Params
         Model parameters.
-    path : str or Path
-        Output PNG.
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     n = len(records)
     ncol = 2 if n > 1 else 1
@@ -180,10 +206,26 @@ def plot_transition_sequence(
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
     fig.suptitle(f"Transition sequences on the section S (E = {params.energy:g} J)")
+    return fig
+
+
+def _save(fig: Figure, path: str | Path, dpi: int) -> Path:
+    """Write a figure atomically and release it (the workflow draws several in one process)."""
     try:
-        return save_figure(fig, path, dpi=130)
+        return save_figure(fig, path, dpi=dpi)
     finally:
         plt.close(fig)
+
+
+def plot_transition_sequence(
+    records: Sequence[dict[str, Any]],
+    regions: xr.Dataset,
+    mesh: xr.Dataset,
+    params: Params,
+    path: str | Path,
+) -> Path:
+    """Write :func:`transition_sequence_figure` to the PNG ``path``; return it."""
+    return _save(transition_sequence_figure(records, regions, mesh, params), path, dpi=130)
 
 
 def _trajectory_of(rec: dict[str, Any], params: Params, tol: Tolerances, dt: float) -> Trajectory:
@@ -197,7 +239,7 @@ def _trajectory_of(rec: dict[str, Any], params: Params, tol: Tolerances, dt: flo
 
 def _timeseries_panel(ax, rec: dict[str, Any], params: Params, tol: Tolerances) -> None:
     tr = _trajectory_of(rec, params, tol, dt=0.005)
-    for c, (col, lab) in _CHART_STYLE.items():
+    for c, (col, lab) in CHART_STYLE.items():
         ax.plot(tr.x, np.where(tr.chart == c, tr.y, np.nan), color=col, lw=1.2, label=lab)
     sec = tr.section_index
     gaits = rec["gaits"]
@@ -217,16 +259,16 @@ def _timeseries_panel(ax, rec: dict[str, Any], params: Params, tol: Tolerances) 
                 va="bottom",
             )
     fail = rec.get("failure")
-    tail = f", fails at step {fail['step']} ({fail['outcome']})" if fail else ""
+    tail = f", fails at step {fail['step']} ({_words(fail['outcome'])})" if fail else ""
     n_sim = len(tr.steps) - (1 if fail else 0)
-    ax.set_title(f"{rec['name']}: {n_sim} steps simulated{tail}", fontsize=9)
+    ax.set_title(f"{record_title(rec)}: {n_sim} steps simulated{tail}", fontsize=9)
     ax.set_ylabel(label("y"))
     ax.set_ylim(np.nanmin(tr.y) - 0.02, np.nanmax(tr.y) + 0.04)
 
 
-def plot_transition_timeseries(
-    records: Sequence[dict[str, Any]], params: Params, tol: Tolerances, path: str | Path
-) -> Path:
+def transition_timeseries_figure(
+    records: Sequence[dict[str, Any]], params: Params, tol: Tolerances
+) -> Figure:
     """The paper's Fig. TransitionTimeSeries: centre-of-mass paths in the x-y plane.
 
     One panel per record, simulated directly (up to the failure, if any): the path coloured by
@@ -239,71 +281,68 @@ def plot_transition_timeseries(
         Records of :func:`slipgait.analyses.transition_example.analyse`.
     params, tol : Params, Tolerances
         Model and integrator.
-    path : str or Path
-        Output PNG.
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     n = len(records)
     fig, axes = plt.subplots(n, 1, figsize=(13.0, 2.6 * n), squeeze=False, constrained_layout=True)
     for ax, rec in zip(axes[:, 0], records, strict=True):
         _timeseries_panel(ax, rec, params, tol)
     axes[-1, 0].set_xlabel(label("x"))
-    handles = [Line2D([], [], color=c, lw=1.5, label=lab) for c, lab in _CHART_STYLE.values()]
+    handles = [Line2D([], [], color=c, lw=1.5, label=lab) for c, lab in CHART_STYLE.values()]
     handles += [
-        Line2D([], [], color=gait_color(g), marker="o", ls="", label=f"S, next step {g}")
+        Line2D(
+            [],
+            [],
+            color=gait_color(g),
+            marker="o",
+            ls="",
+            label=f"S, next step {Gait.parse(g).title}",
+        )
         for g in GAITS
     ]
     axes[0, 0].legend(handles=handles, fontsize=7, ncol=6, loc="lower left")
-    try:
-        return save_figure(fig, path, dpi=120)
-    finally:
-        plt.close(fig)
+    return fig
 
 
-class _LegsFrame:
-    """The artists of the animation and how to draw frame i of a trajectory."""
+def plot_transition_timeseries(
+    records: Sequence[dict[str, Any]], params: Params, tol: Tolerances, path: str | Path
+) -> Path:
+    """Write :func:`transition_timeseries_figure` to the PNG ``path``; return it."""
+    return _save(transition_timeseries_figure(records, params, tol), path, dpi=120)
 
-    def __init__(self, ax, rec: dict[str, Any], tr: Trajectory, params: Params, fps: int):
-        self.ax, self.rec, self.tr, self.params, self.fps = ax, rec, tr, params, fps
-        step_of = np.searchsorted(tr.section_index, np.arange(tr.t.size), side="right") - 1
-        self.step_of = np.clip(step_of, 0, len(rec["alphas"]) - 1)
-        self.alphas = np.radians(np.asarray(rec["alphas"], dtype=np.float64))
-        (self.body,) = ax.plot([], [], "o", color="k", ms=9)
-        (self.leg1,) = ax.plot([], [], "-", color=_LEG_COLOR, lw=2)
-        (self.leg2,) = ax.plot([], [], "-", color=_LEG_COLOR, lw=2)
-        (self.swing,) = ax.plot([], [], "--", color=_LEG_COLOR, lw=1.2)
-        (self.trail,) = ax.plot([], [], "-", color="0.6", lw=0.8)
-        self.text = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=8)
 
-    def __call__(self, i: int):
-        tr, rec = self.tr, self.rec
-        x, y = tr.x[i], tr.y[i]
-        self.ax.set_xlim(x - 1.6, x + 1.6)
-        self.body.set_data([x], [y])
-        c = int(tr.chart[i])
-        k = int(self.step_of[i])
-        gait = rec["gaits"][k]
-        for line in (self.leg1, self.leg2, self.swing):
-            line.set_color(GAIT_COLORS.get(gait, _LEG_COLOR))
-        # chart 0 flight, 1 single stance, 2 double stance
-        self.leg1.set_data(*(([tr.foot[i], x], [0.0, y]) if c in (1, 2) else ([], [])))
-        back = c == 2 and np.isfinite(tr.back_foot[i])
-        self.leg2.set_data(*(([tr.back_foot[i], x], [0.0, y]) if back else ([], [])))
-        if c in (0, 1):
-            a, r0 = self.alphas[k], self.params.r0
-            self.swing.set_data([x, x + r0 * np.cos(a)], [y, y - r0 * np.sin(a)])
-        else:
-            self.swing.set_data([], [])
-        lo = max(0, i - 10 * self.fps)
-        self.trail.set_data(tr.x[lo : i + 1], tr.y[lo : i + 1])
-        self.text.set_text(
-            f"{rec['name']}   step {k + 1}: {gait}, alpha = {rec['alphas'][k]:.2f}°"
-            f"   t = {tr.t[i]:.2f} s"
-        )
-        return self.body, self.leg1, self.leg2, self.swing, self.trail, self.text
+def transition_animation(
+    rec: dict[str, Any], params: Params, tol: Tolerances, fps: float = GIF_FPS, dpi: int = 80
+) -> animation.FuncAnimation:
+    """The animation of a record's direct simulation, in real time at ``fps``.
+
+    The path is simulated with dense samples every 2 ms and resampled to evenly spaced
+    frames (:func:`slipgait.plots.trajectory.animate`); axes x [m] and y [m] at equal scale.
+
+    Parameters
+    ----------
+    rec : dict
+        A record of :func:`slipgait.analyses.transition_example.analyse`.
+    params, tol : Params, Tolerances
+        Model and integrator.
+    fps : float
+        Frames per second [1/s].
+    dpi : int
+        Resolution of the figure [dots per inch].
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        Its figure is ``anim._fig``.
+    """
+    tr = _trajectory_of(rec, params, tol, dt=_DT)
+    fig, ax = plt.subplots(figsize=(6.4, 3.0), dpi=dpi, constrained_layout=True)
+    anim = animate(tr, fps=fps, ax=ax, window=3.2)
+    ax.set_title(record_title(rec), fontsize=9)
+    return anim
 
 
 def animate_transition(
@@ -311,13 +350,14 @@ def animate_transition(
     params: Params,
     tol: Tolerances,
     path: str | Path,
-    fps: int = 12,
+    fps: float = GIF_FPS,
     dpi: int = 80,
 ) -> Path:
     """Animated GIF of the body and legs through a directly simulated example.
 
-    Real time at ``fps`` frames per second. Stance legs are solid lines from the feet to the
-    body, the leg held at the attack angle for the next touchdown is dashed.
+    Real time at ``fps`` frames per second (:func:`transition_animation`). Stance legs are
+    solid lines from the feet to the body, the leg held at the attack angle for the next
+    touchdown is dashed.
 
     Parameters
     ----------
@@ -327,8 +367,8 @@ def animate_transition(
         Model and integrator.
     path : str or Path
         Output GIF.
-    fps : int
-        Frames per second of simulated time [1/s].
+    fps : float
+        Frames per second [1/s].
     dpi : int
         Resolution [dots per inch].
 
@@ -336,19 +376,7 @@ def animate_transition(
     -------
     Path
     """
-    tr = _trajectory_of(rec, params, tol, dt=1.0 / fps)
-    # one frame per 1/fps s of simulated time
-    frames = np.unique(np.searchsorted(tr.t, np.arange(0.0, tr.t[-1], 1.0 / fps)))
-    frames = frames[frames < tr.t.size]
-    fig, ax = plt.subplots(figsize=(6.4, 2.7), dpi=dpi)
-    fig.subplots_adjust(left=0.02, right=0.98, top=0.98, bottom=0.1)
-    ax.set_aspect("equal")
-    ax.set_ylim(-0.05, 1.25)
-    ax.axhline(0.0, color="0.3", lw=1.0)
-    ax.set_yticks([])
-    anim = animation.FuncAnimation(
-        fig, _LegsFrame(ax, rec, tr, params, fps), frames=frames, blit=False
-    )
+    anim = transition_animation(rec, params, tol, fps=fps, dpi=dpi)
     target = Path(path)
     try:
         with atomic_path(target) as tmp:
@@ -360,5 +388,5 @@ def animate_transition(
             finally:
                 gif.unlink(missing_ok=True)
     finally:
-        plt.close(fig)
+        plt.close(anim._fig)
     return target

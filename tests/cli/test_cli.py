@@ -93,7 +93,7 @@ def test_sweep_writes_dataset(tmp_path, capsys):
     )
     assert code == 0, err
     ds = xr.open_dataset(target)
-    assert set(ds.dims) == {"alpha", "point"} and ds.sizes["alpha"] == 4
+    assert set(ds.dims) == {"alpha", "point", "triangle", "corner"} and ds.sizes["alpha"] == 4
     for name in ("r", "vy", "r_hat", "vy_hat"):
         assert ds[name].dims == ("point",)
     assert float(ds.attrs["param_energy"]) == 830.0

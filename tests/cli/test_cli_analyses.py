@@ -34,7 +34,7 @@ def test_fixed_points_text(capsys):
     code, out, err = run(capsys, "fixed-points", "R", "--alpha", "85")
     assert code == 0 and err == ""
     lines = out.strip().splitlines()
-    assert lines[0].startswith("R at alpha = 85 deg, E = 820 J: 1 symmetric fixed point")
+    assert lines[0].startswith("R at alpha = 85.00 deg, E = 820 J: 1 symmetric fixed point")
     assert "unstable" in lines[1] and "r* = 0.869" in lines[1]
     code, out, _ = run(capsys, "fixed-points", "GR", "--alpha", "80")
     assert code == 0 and "0 symmetric fixed points" in out

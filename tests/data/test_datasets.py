@@ -6,6 +6,7 @@ import xarray as xr
 
 from slipgait import OUTCOME_NAMES, Params, Tolerances
 from slipgait.analyses.terms import STABLE_VY_TOL, VIABILITY_THRESHOLD
+from slipgait.data import maps_by_gait, open_maps
 from slipgait.data.attrs import (
     DATASET_VARIABLES,
     GAIT_DIM,
@@ -269,11 +270,12 @@ def test_apply_cf_attrs_does_not_touch_input():
     assert "long_name" in out["gait"].attrs
 
 
-def test_long_names_quote_the_shared_constants():
-    assert "|vy| < 1e-3 m s-1" in cf_attrs("alpha_to_stable")["long_name"]
+def test_descriptions_quote_the_shared_constants():
+    assert "|vy| < 1e-3 m s-1" in cf_attrs("alpha_to_stable")["description"]
     assert STABLE_VY_TOL == 1e-3 and VIABILITY_THRESHOLD == 2.0
-    assert "V(2 degree)" in cf_attrs("transition_alpha")["long_name"]
-    assert "at least 2 degree (V(2 degree))" in cf_attrs("frac_viable_2deg")["long_name"]
+    assert "V(2 degree)" in cf_attrs("transition_alpha")["description"]
+    assert "at least 2 degree (V(2 degree))" in cf_attrs("frac_viable_2deg")["description"]
+    assert cf_attrs("frac_viable_2deg")["long_name"] == "disk fraction viable (V(2 degree))"
     assert GAIT_DIM == GAITS and PAIR_DIM == tuple(p.label for p in TRANSITION_PAIRS)
     outcome = cf_attrs("R_outcome")
     assert outcome["flag_values"] == [int(o) for o in Outcome]
@@ -290,3 +292,61 @@ def test_mesh_file_gets_cf_attrs(mesh, tmp_path):
     assert back["r_hat"].attrs["units"] == "m"
     assert "long_name" in back["triangles"].attrs
     assert back.attrs["L"] == pytest.approx(P.L) and params_from_attrs(back) == P
+
+
+# --- the maps per gait, as regions.nc reads ------------------------------------------------
+
+
+def test_open_maps_per_gait_like_regions(maps, tmp_path):
+    import slipgait
+
+    path = write_netcdf(maps, tmp_path / "maps.nc")
+    every = open_maps(path)
+    assert every.sizes == {"gait": 3, "alpha": ALPHAS.size, "point": maps.sizes["point"]}
+    assert tuple(every["gait"].values) == GAIT_DIM  # the vocabulary of regions.nc
+    names = {"r_after", "vy_after", "vx_after", "outcome", "step_time", "step_length"}
+    assert names | {"energy_error"} == set(every.data_vars)
+    for name, var in every.data_vars.items():
+        assert var.dims == ("gait", "alpha", "point"), name
+        assert var.attrs["long_name"] and var.attrs["description"], name
+    assert params_from_attrs(every) == P  # the provenance travels with it
+    r, vy = maps["r"].values, maps["vy"].values
+    for gait in GAITS:
+        one = open_maps(path, gait=gait)
+        assert one["outcome"].dims == ("alpha", "point") and str(one["gait"].values) == gait
+        xr.testing.assert_equal(one.drop_vars("gait"), every.sel(gait=gait, drop=True))
+        assert one["r_after"].attrs == every["r_after"].attrs
+        # against the public API, one step at a time, at the middle angle
+        k = ALPHAS.size // 2
+        for i in range(0, r.size, 37):
+            res = slipgait.step(gait, float(r[i]), float(vy[i]), float(ALPHAS[k]), P, TOL)
+            assert int(one["outcome"][k, i]) == res.outcome, (gait, i)
+            if res.ok:
+                assert float(one["r_after"][k, i]) == res.r
+                assert float(one["vy_after"][k, i]) == res.vy
+            else:
+                assert np.isnan(float(one["r_after"][k, i]))
+    # W and GR split the double-support steps: a success is one or the other
+    d_ok = maps["D_outcome"].values == Outcome.SUCCESS
+    w_ok = every["outcome"].sel(gait="W").values == Outcome.SUCCESS
+    gr_ok = every["outcome"].sel(gait="GR").values == Outcome.SUCCESS
+    np.testing.assert_array_equal(w_ok | gr_ok, d_ok)
+    assert not (w_ok & gr_ok).any() and w_ok.any()
+
+
+def test_maps_by_gait_refuses_what_it_cannot_give(maps):
+    with pytest.raises(ValueError, match="'Q'"):
+        maps_by_gait(maps, "Q")
+    with pytest.raises(ValueError, match="no R map"):
+        maps_by_gait(maps.drop_vars([v for v in maps.data_vars if v.startswith("R_")]), "R")
+    walk = maps_by_gait(maps.drop_vars([v for v in maps.data_vars if v.startswith("R_")]), "W")
+    assert walk["outcome"].dims == ("alpha", "point")
+
+
+def test_open_maps_writes_and_removes_nothing(maps, tmp_path):
+    path = write_netcdf(maps, tmp_path / "maps.nc")
+    before = sorted(tmp_path.iterdir())
+    open_maps(path, gait="R")
+    assert sorted(tmp_path.iterdir()) == before
+    with pytest.raises(FileNotFoundError):
+        open_maps(tmp_path / "missing.nc")

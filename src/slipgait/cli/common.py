@@ -3,6 +3,13 @@
 User mistakes (a point off the energy disk, an angle out of range, a missing output folder, ...)
 are a :class:`UsageError` or a :class:`ValueError`; :func:`slipgait.cli.main.main` reports them in
 one line on stderr with exit status :data:`EXIT_USAGE`, never a traceback, and nothing on stdout.
+
+Text output writes numbers one way in every command (:func:`fmt`, :func:`fmt_angle`): states,
+times and lengths to :data:`SIGNIFICANT_DIGITS` significant digits, angles to
+:data:`ANGLE_DECIMALS` decimals of a degree; ``--json`` gives full precision.
+
+This module imports nothing heavier than the parameters (no xarray, no SciPy), so that a
+``slipgait step`` pays only for the kernels it runs.
 """
 
 from __future__ import annotations
@@ -11,12 +18,12 @@ import argparse
 import json
 import math
 import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
 
-from slipgait.data.io import check_output_path as check_writable
-from slipgait.data.io import nan_to_none
+from slipgait.data.json_safe import nan_to_none
 from slipgait.params import Params, Tolerances
 from slipgait.vocabulary import GAITS, Gait
 
@@ -27,6 +34,9 @@ __all__ = [
     "EXIT_USAGE",
     "Parser",
     "UsageError",
+    "ANGLE_DECIMALS",
+    "RADIAN_LIKE",
+    "SIGNIFICANT_DIGITS",
     "add_alpha_option",
     "add_alpha_range_options",
     "add_json_option",
@@ -35,14 +45,26 @@ __all__ = [
     "check_output_path",
     "emit_json",
     "finite_number",
+    "fmt",
+    "fmt_angle",
     "params_from",
     "positive_int",
+    "warn",
+    "warn_if_radians",
 ]
 
 #: Exit status of a command that did what it was asked.
 EXIT_OK = 0
 #: Exit status of a mistake in the user's input (argparse's own convention).
 EXIT_USAGE = 2
+
+#: Significant digits of states, times and lengths in text output (``--json``: all of them).
+SIGNIFICANT_DIGITS = 6
+#: Decimals of an angle of attack in text output [degree]: 0.01 degree.
+ANGLE_DECIMALS = 2
+#: An angle whose magnitude is below this (2 pi) looks like radians [degree]: the angles of
+#: attack that give steps lie far above it (the paper's 55 to 90 degrees).
+RADIAN_LIKE = 2.0 * math.pi
 
 #: The gait names in words for help texts: ``"R, W or GR"``.
 GAIT_CHOICES = f"{', '.join(GAITS[:-1])} or {GAITS[-1]}"
@@ -274,7 +296,6 @@ def check_output_path(path: Path, suffix: str | None = None) -> Path:
     if not parent.is_dir():
         raise UsageError(f"output folder does not exist: {str(path.parent)!r}")
     try:
-        check_writable(path)
         # os.access says yes to root everywhere: only a real file shows a read-only folder
         fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=parent)
         os.close(fd)
@@ -285,3 +306,73 @@ def check_output_path(path: Path, suffix: str | None = None) -> Path:
             f"cannot write the output file {str(path)!r} in {str(parent)!r}: {why}"
         ) from None
     return path
+
+
+def fmt(value: float, digits: int = SIGNIFICANT_DIGITS) -> str:
+    """A state, time or length as text output writes it: ``digits`` significant digits.
+
+    Parameters
+    ----------
+    value : float
+        The number (NaN is written ``nan``).
+    digits : int, optional
+        Significant digits (default :data:`SIGNIFICANT_DIGITS`).
+
+    Returns
+    -------
+    str
+        ``0.983836``, ``-0.120718``, ``1.92e-09``.
+    """
+    return f"{float(value):.{digits}g}"
+
+
+def fmt_angle(alpha_deg: float) -> str:
+    """An angle of attack as text output writes it: to 0.01 degree, without the unit.
+
+    Parameters
+    ----------
+    alpha_deg : float
+        The angle [degree].
+
+    Returns
+    -------
+    str
+        ``68.00``.
+    """
+    return f"{float(alpha_deg):.{ANGLE_DECIMALS}f}"
+
+
+def warn(message: str) -> None:
+    """Print one warning line on stderr: ``slipgait: warning: message``.
+
+    Parameters
+    ----------
+    message : str
+        The warning, one line.
+    """
+    print(f"slipgait: warning: {message}", file=sys.stderr)
+
+
+def warn_if_radians(alpha_deg: float, option: str = "--alpha") -> bool:
+    """Warn in one line when an angle looks like radians (its magnitude below 2 pi).
+
+    Parameters
+    ----------
+    alpha_deg : float
+        The angle as given [degree].
+    option : str, optional
+        The option's name, for the message.
+
+    Returns
+    -------
+    bool
+        Whether it warned. The angle is used as given either way: 1.2 degrees is a valid,
+        if useless, angle of attack.
+    """
+    if not 0.0 < abs(alpha_deg) < RADIAN_LIKE:
+        return False
+    warn(
+        f"{option} {alpha_deg:g} is read in degrees, not radians "
+        f"({alpha_deg:g} rad would be {fmt_angle(math.degrees(alpha_deg))} degrees)"
+    )
+    return True

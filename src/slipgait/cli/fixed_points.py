@@ -17,8 +17,11 @@ from slipgait.cli.common import (
     add_json_option,
     add_model_options,
     emit_json,
+    fmt,
+    fmt_angle,
     params_from,
     positive_int,
+    warn_if_radians,
 )
 from slipgait.params import check_alpha_deg, check_gait
 
@@ -27,7 +30,7 @@ __all__ = ["add_arguments", "run"]
 
 def _complex(z: complex) -> str:
     sign = "+" if z.imag >= 0 else "-"
-    return f"{z.real:.6f}{sign}{abs(z.imag):.6f}i"
+    return f"{fmt(z.real)}{sign}{fmt(abs(z.imag))}i"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -74,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
     if n_grid < 3:
         raise UsageError(f"--grid must be at least 3, got {n_grid}")
     params, tol = params_from(args)
+    warn_if_radians(alpha)
     found = find_fixed_points(gait, alpha, params, tol, n_grid=n_grid)
     if args.json:
         emit_json(
@@ -88,15 +92,15 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     plural = "point" if len(found) == 1 else "points"
     print(
-        f"{gait} at alpha = {alpha:g} deg, E = {params.energy:g} J: "
+        f"{gait} at alpha = {fmt_angle(alpha)} deg, E = {fmt(params.energy)} J: "
         f"{len(found)} symmetric fixed {plural}"
     )
     for fp in found:
         eig = ", ".join(_complex(complex(z)) for z in fp.eigenvalues)
         verdict = "stable" if fp.stable else "unstable"
         print(
-            f"  r* = {fp.r:.9f} m, vy* = 0 m/s, vx = {fp.vx:.6f} m/s, "
-            f"period {fp.step_time:.6f} s: eigenvalues {eig} "
-            f"(|lambda|max = {fp.spectral_radius:.6f}): {verdict}"
+            f"  r* = {fmt(fp.r)} m, vy* = 0 m/s, vx = {fmt(fp.vx)} m/s, "
+            f"period {fmt(fp.step_time)} s: eigenvalues {eig} "
+            f"(|lambda|max = {fmt(fp.spectral_radius)}): {verdict}"
         )
     return EXIT_OK

@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 
+from numba.misc.appdirs import user_cache_dir
+
 from slipgait import __version__, core
 from slipgait.cli.common import EXIT_USAGE, Parser, UsageError
 
@@ -136,12 +138,17 @@ COMPILING_NOTICE = (
 
 
 def kernels_cached() -> bool:
-    """Whether numba's on-disk cache of the kernels exists (next to the sources or in
-    ``NUMBA_CACHE_DIR``), so that a call loads them instead of compiling them."""
-    folders = [Path(core.__file__).parent / "__pycache__"]
+    """Whether numba's on-disk cache of the kernels exists where numba will look for it, so
+    that a call loads them instead of compiling them: in ``NUMBA_CACHE_DIR`` when it is set
+    (numba then uses no other folder), else next to the sources, or in the user's cache
+    folder when the sources' folder is read-only (a system-wide installation)."""
     if os.environ.get("NUMBA_CACHE_DIR"):
-        folders.append(Path(os.environ["NUMBA_CACHE_DIR"]))
-    return any(any(folder.rglob("one_step.*.nbi")) for folder in folders if folder.is_dir())
+        folders = [Path(os.environ["NUMBA_CACHE_DIR"])]
+    else:
+        folders = [Path(core.__file__).parent / "__pycache__"]
+        if not os.access(folders[0].parent, os.W_OK):
+            folders.append(Path(user_cache_dir(appname="numba", appauthor=False)))
+    return any(f.is_dir() and any(f.rglob("one_step.*.nbi")) for f in folders)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

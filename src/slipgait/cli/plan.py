@@ -21,8 +21,11 @@ from slipgait.cli.common import (
     add_point_options,
     emit_json,
     finite_number,
+    fmt,
+    fmt_angle,
     params_from,
     positive_int,
+    warn_if_radians,
 )
 from slipgait.params import Params, check_alpha_deg, check_gait
 
@@ -91,30 +94,33 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _print_plan(plan: Plan, params: Params) -> None:
     steps = plan.steps
     print(
-        f"plan to {plan.target} at E = {params.energy:g} J from (r = {plan.start[0]:g} m, "
-        f"vy = {plan.start[1]:g} m/s): {len(steps)} step{'s' if len(steps) != 1 else ''}, "
-        f"smallest margin {plan.min_margin:.3f} deg, verified by direct simulation"
+        f"plan to {plan.target} at E = {fmt(params.energy)} J from (r = {fmt(plan.start[0])} m, "
+        f"vy = {fmt(plan.start[1])} m/s): {len(steps)} step{'s' if len(steps) != 1 else ''}, "
+        f"smallest margin {fmt_angle(plan.min_margin)} deg, verified by direct simulation"
     )
     print(
-        f"  {'step':>4}  {'gait':<4}  {'alpha [deg]':>16}  {'window [deg]':>20}  "
-        f"{'margin':>7}  {'r [m]':>9}  {'vy [m/s]':>10}"
+        f"  {'step':>4}  {'gait':<4}  {'alpha [deg]':>11}  {'window [deg]':>16}  "
+        f"{'margin':>6}  {'r [m]':>9}  {'vy [m/s]':>12}"
     )
     for k, s in enumerate(steps, start=1):
-        window = f"[{s.window[0]:.3f}, {s.window[1]:.3f}]"
+        window = f"[{fmt_angle(s.window[0])}, {fmt_angle(s.window[1])}]"
         print(
-            f"  {k:>4}  {s.gait:<4}  {s.alpha:>16.10f}  {window:>20}  {s.margin:>7.3f}  "
-            f"{s.r:>9.6f}  {s.vy:>10.6f}"
+            f"  {k:>4}  {s.gait:<4}  {fmt_angle(s.alpha):>11}  {window:>16}  "
+            f"{fmt_angle(s.margin):>6}  {fmt(s.r):>9}  {fmt(s.vy):>12}"
         )
     g = plan.goal
     kind = "stable" if g["stable"] else "unstable"
     print(
-        f"goal: fixed point of {g['gait']} r* = {g['r']:.6f} m at alpha* = {g['alpha']:.10f} deg "
-        f"({kind}, |lambda|max = {g['spectral_radius']:.4f}); {g['hold_steps']} constant-alpha "
-        f"steps verified; hold window [{g['window'][0]:.3f}, {g['window'][1]:.3f}] deg"
+        f"goal: fixed point of {g['gait']} r* = {fmt(g['r'])} m at alpha* = "
+        f"{fmt_angle(g['alpha'])} deg ({kind}, |lambda|max = {fmt(g['spectral_radius'])}); "
+        f"{g['hold_steps']} constant-alpha steps verified; hold window "
+        f"[{fmt_angle(g['window'][0])}, {fmt_angle(g['window'][1])}] deg"
     )
     tol = steps[-1].goal_tolerance if steps else None
     if tol is not None:
-        print(f"landing angle error allowed for |vy| < 1e-3 m/s: {tol:.2e} deg")
+        print(f"landing angle error allowed for |vy| < 1e-3 m/s: {fmt(tol, 2)} deg")
+    # the text rounds the angles to 0.01 degree; replaying a plan needs them in full
+    print("angles to 0.01 deg here; --json gives them in full")
 
 
 def _check(args: argparse.Namespace) -> None:
@@ -160,6 +166,8 @@ def run(args: argparse.Namespace) -> int:
     from_gait = check_gait(args.from_gait) if args.from_gait is not None else None
     _check(args)
     params, tol = params_from(args)
+    if not warn_if_radians(args.alpha_min, "--alpha-min"):
+        warn_if_radians(args.alpha_max, "--alpha-max")
     planner = Planner(
         params,
         tol,
@@ -190,7 +198,7 @@ def run(args: argparse.Namespace) -> int:
     if mc is not None:
         ends = ", ".join(f"{k} {v}" for k, v in sorted(mc.outcomes.items()))
         print(
-            f"monte carlo: sigma {mc.sigma:g} deg, {mc.trials} trials with feedback re-planning: "
-            f"success rate {mc.success_rate:.3f} ({ends})"
+            f"monte carlo: sigma {fmt(mc.sigma)} deg, {mc.trials} trials with feedback "
+            f"re-planning: success rate {mc.success_rate:.3f} ({ends})"
         )
     return EXIT_OK

@@ -1,4 +1,8 @@
-"""``slipgait step``: one step of a gait from one point of the section."""
+"""``slipgait step``: one step of a gait from one point of the section.
+
+Its imports are the parameters and the one-step map only: no xarray, SciPy or matplotlib
+(``tests/cli`` checks it), so a warm call costs the interpreter, numba and the kernel cache.
+"""
 
 from __future__ import annotations
 
@@ -12,7 +16,9 @@ from slipgait.cli.common import (
     add_model_options,
     add_point_options,
     emit_json,
+    fmt,
     params_from,
+    warn_if_radians,
 )
 from slipgait.maps import step
 from slipgait.params import check_alpha_deg, check_gait
@@ -52,16 +58,17 @@ def run(args: argparse.Namespace) -> int:
     gait = check_gait(args.gait)
     check_alpha_deg(args.alpha)
     params, tol = params_from(args)
+    warn_if_radians(args.alpha)
     res = step(gait, args.r, args.vy, args.alpha, params, tol)
     if args.json:
         emit_json(res.as_dict())
     elif res.ok:
         print(
-            f"{gait} step ok ({res.gait}): r={res.r:.9f} m, vy={res.vy:.9f} m/s, "
-            f"vx={res.vx:.9f} m/s, step time {res.step_time:.6f} s, "
-            f"step length {res.step_length:.6f} m, |dE|={res.energy_error:.2e} J"
+            f"{gait} step ok ({res.gait}): r = {fmt(res.r)} m, vy = {fmt(res.vy)} m/s, "
+            f"vx = {fmt(res.vx)} m/s, step time {fmt(res.step_time)} s, "
+            f"step length {fmt(res.step_length)} m, |dE| = {fmt(res.energy_error, 2)} J"
         )
     else:
-        happened = f" (a {res.gait} step happened)" if res.gait else ""
-        print(f"{gait} step failed: {res.outcome_name}{happened}")
+        happened = f"; a {res.gait} step happened" if res.gait else ""
+        print(f"{gait} step failed ({res.outcome_name}): {res.description}{happened}")
     return EXIT_OK

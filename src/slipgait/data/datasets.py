@@ -9,6 +9,13 @@ coordinates ``r``, ``vy``, ``r_hat``, ``vy_hat`` come from the mesh. CF
 attributes come from :mod:`slipgait.data.attrs` and the global attributes from
 :func:`slipgait.data.provenance.with_provenance`.
 
+Per gait, as ``regions.nc`` is (dim ``gait`` with the values R, W, GR), a maps dataset
+reads with :func:`open_maps` (a file) or :func:`maps_by_gait` (a dataset)::
+
+    from slipgait.data import open_maps
+    walk = open_maps("results/E820/maps.nc", gait="W")  # r_after, vy_after, outcome, ...
+    walk["outcome"].sel(alpha=70.0, method="nearest")
+
 The workflow sweeps the angle grid in contiguous chunks (:func:`chunk_bounds`),
 one dataset per chunk, and joins them with :func:`merge_maps`, which checks that
 the chunks cover the grid exactly once, on the same mesh, with the same
@@ -18,6 +25,7 @@ parameters and tolerances.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -25,6 +33,7 @@ import xarray as xr
 
 from slipgait.data.attrs import DATASET_VARIABLES, apply_cf_attrs
 from slipgait.data.integrity import ResultError
+from slipgait.data.io import open_dataset
 from slipgait.data.provenance import (
     TOLERANCE_PREFIX,
     params_from_attrs,
@@ -33,9 +42,9 @@ from slipgait.data.provenance import (
     tolerances_from_attrs,
     with_provenance,
 )
-from slipgait.maps import numba_threads, sweep
+from slipgait.maps import gait_view, numba_threads, sweep
 from slipgait.params import Params, Tolerances
-from slipgait.vocabulary import Family, Outcome
+from slipgait.vocabulary import GAITS, Family, Gait, Outcome
 
 __all__ = [
     "FLOAT32_SUFFIXES",
@@ -45,8 +54,10 @@ __all__ = [
     "alpha_grid",
     "chunk_alphas",
     "chunk_bounds",
+    "maps_by_gait",
     "maps_dataset",
     "merge_maps",
+    "open_maps",
     "require_usable",
     "sweep_maps",
 ]
@@ -172,6 +183,7 @@ def maps_dataset(
     alphas_deg: np.ndarray,
     params: Params,
     tol: Tolerances,
+    triangles: bool = False,
 ) -> xr.Dataset:
     """Maps dataset from the arrays returned by :func:`slipgait.sweep`.
 
@@ -188,11 +200,15 @@ def maps_dataset(
         Parameters of the sweep.
     tol : slipgait.Tolerances
         Integrator tolerances of the sweep.
+    triangles : bool, optional
+        Also store the mesh's ``triangles`` (dims ``triangle``, ``corner``), so that the
+        dataset alone can be drawn (:func:`slipgait.plots.section.plot_region`).
 
     Returns
     -------
     xarray.Dataset
-        Dims ``alpha``, ``point``; CF attributes and provenance set.
+        Dims ``alpha``, ``point`` (and ``triangle``, ``corner``); CF attributes and
+        provenance set.
 
     Raises
     ------
@@ -213,6 +229,8 @@ def maps_dataset(
         if name.endswith(FLOAT32_SUFFIXES):
             values = values.astype(np.float32)
         data_vars[name] = (("alpha", "point"), values)
+    if triangles:
+        data_vars["triangles"] = mesh["triangles"].variable
     coords = {"alpha": ("alpha", alphas)}
     for name in POINT_COORDS:
         coords[name] = ("point", np.asarray(mesh[name].values, dtype=np.float64))
@@ -340,6 +358,98 @@ def merge_maps(
     merged.attrs = {k: v for k, v in first.attrs.items()}
     merged = apply_cf_attrs(merged)
     return with_provenance(merged, params_from_attrs(first), tolerances_from_attrs(first), **extra)
+
+
+#: Names of the per-gait view of a map: the suffixes of :func:`slipgait.gait_view`'s keys,
+#: with the images on S as ``r_after``, ``vy_after``, ``vx_after`` (``r`` and ``vy`` are the
+#: start points).
+_VIEW_NAMES = {"r": "r_after", "vy": "vy_after", "vx": "vx_after"}
+
+
+def maps_by_gait(maps: xr.Dataset, gait: str | None = None) -> xr.Dataset:
+    """The one-step map of each gait from a maps dataset, with a ``gait`` dimension.
+
+    The running family R_alpha is the R map; the double-support family D_alpha gives W
+    and GR, each with the steps of the other label as outcome ``wrong_gait`` and NaN
+    images (:func:`slipgait.gait_view`, the same split as every analysis).
+
+    Parameters
+    ----------
+    maps : xarray.Dataset
+        A maps dataset (:func:`maps_dataset`, ``maps.nc``, ``slipgait sweep --out``).
+    gait : {"R", "W", "GR"}, optional
+        One gait: its variables without the ``gait`` dimension (a scalar ``gait``
+        coordinate says which). Default: all three along ``gait`` (R, W, GR, as in
+        ``regions.nc``), which needs three times the memory of one.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``r_after`` [m], ``vy_after``, ``vx_after`` [m/s], ``outcome`` (code),
+        ``step_time`` [s], ``step_length`` [m], ``energy_error`` [J] over ``alpha``,
+        ``point`` (and ``gait``); the coordinates of the points, the ``triangles`` if the
+        dataset has them, its global attributes (provenance) and CF attributes.
+
+    Raises
+    ------
+    ValueError
+        If ``gait`` is not a gait, or the dataset lacks the family the gait needs.
+    """
+    gaits = GAITS if gait is None else (Gait.parse(gait).name,)
+    views = []
+    for name in gaits:
+        prefix = Gait.parse(name).family.prefix
+        needed = [v for v in DATASET_VARIABLES["maps"] if v.startswith(f"{prefix}_")]
+        missing = [v for v in needed if v not in maps]
+        if missing:
+            raise ValueError(f"the maps dataset lacks {', '.join(missing)}: no {name} map in it")
+        view = gait_view({v: maps[v].values for v in needed}, name)
+        data = {}
+        for key, values in view.items():
+            if f"_{key}" in FLOAT32_SUFFIXES:  # single precision, as in the file
+                values = values.astype(np.float32)
+            data[_VIEW_NAMES.get(key, key)] = (("alpha", "point"), values)
+        views.append(xr.Dataset(data))
+    coords = {name: maps[name] for name in ("alpha", *POINT_COORDS) if name in maps.coords}
+    if gait is None:
+        out = xr.concat(views, dim="gait").assign_coords(gait=("gait", list(GAITS)))
+    else:
+        out = views[0].assign_coords(gait=gaits[0])
+    out = out.assign_coords(coords)
+    if "triangles" in maps:
+        out["triangles"] = maps["triangles"]
+    which = "R, W and GR" if gait is None else gaits[0]
+    out.attrs = dict(maps.attrs, title=f"one-step map of {which} on the section S, per gait")
+    return apply_cf_attrs(out)
+
+
+def open_maps(path: str | Path, gait: str | None = None, verify: bool = True) -> xr.Dataset:
+    """Read a maps file (``maps.nc``, ``slipgait sweep --out``) per gait.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    gait : {"R", "W", "GR"}, optional
+        One gait, or all three along ``gait`` (see :func:`maps_by_gait`).
+    verify : bool, optional
+        Check the file against its checksum file first; a damaged file is reported, never
+        removed.
+
+    Returns
+    -------
+    xarray.Dataset
+        See :func:`maps_by_gait`.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such file.
+    ValueError
+        If the file is not a maps dataset or ``gait`` is not a gait.
+    """
+    maps = open_dataset(path, "maps", verify=verify, remove_damaged=False)
+    return maps_by_gait(maps, gait)
 
 
 #: Outcomes that say nothing about the model: the integrator gave up or the chart timed

@@ -35,12 +35,11 @@ import errno
 import glob
 import hashlib
 import json
-import math
 import os
 import re
 import socket
 import tempfile
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -56,6 +55,7 @@ from slipgait.data.integrity import (
     verify_dataset,
     verify_file,
 )
+from slipgait.data.json_safe import nan_to_none
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -397,31 +397,6 @@ def _json_default(value: Any) -> Any:
     if isinstance(value, Path):
         return str(value)
     raise TypeError(f"value of type {type(value).__name__} is not JSON serialisable")
-
-
-def nan_to_none(value: Any) -> Any:
-    """Replace NaN and infinite floats by ``None``, recursively (strict JSON has no NaN).
-
-    Parameters
-    ----------
-    value : object
-        A number, mapping, list, tuple or numpy array (nested freely).
-
-    Returns
-    -------
-    object
-        The same structure with non-finite floats as ``None``, mappings as dicts with
-        string keys, tuples and arrays as lists.
-    """
-    if isinstance(value, float | np.floating) and not math.isfinite(float(value)):
-        return None
-    if isinstance(value, Mapping):
-        return {str(k): nan_to_none(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [nan_to_none(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return nan_to_none(value.tolist())
-    return value
 
 
 def write_json(obj: Any, path: str | Path) -> Path:

@@ -5,7 +5,8 @@
 
 # total energies [J]: one results_dir/E{energy}/ folder each. The paper's 820 J, and one
 # energy either side so that the energy-study chapter has a trend to show
-# (config/energies.yaml is the full study).
+# (config/energies.yaml is the full study; a `study` key adds k, m, r0 or g as an axis,
+# e.g. config/stiffness.yaml).
 energies: [790, 820, 850]
 # the energy the book shows [J] (one of energies)
 book_energy: 820

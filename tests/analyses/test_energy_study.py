@@ -355,6 +355,43 @@ def test_collect_sorts_energies_and_checks_the_analysis_settings():
         energy_study.collect_energy_study([b, shifted])
 
 
+def test_collect_study_over_two_axes_fills_the_grid():
+    # four sets of a 2 x 2 grid (energy, k), given out of order; the energy is an axis
+    summaries = {
+        (800.0, 12000.0): _synthetic_summary(800.0, [24, 0, 0, 0], False),
+        (840.0, 12000.0): _synthetic_summary(840.0, [0, 0, 0, 0], True),
+        (800.0, 15000.0): _synthetic_summary(800.0, [3, 3, 0, 0], False),
+        (840.0, 15000.0): _synthetic_summary(840.0, [1, 1, 1, 1], True),
+    }
+    points = list(summaries)[::-1]
+    study = energy_study.collect_study([summaries[p] for p in points], ("energy", "k"), points)
+    assert study["frac_at_least_one_step"].dims == ("energy", "k", "gait")
+    assert study["plateau"].dims == ("energy", "k", "gait", "alpha")
+    np.testing.assert_array_equal(study["energy"].values, [800.0, 840.0])
+    np.testing.assert_array_equal(study["k"].values, [12000.0, 15000.0])
+    for (e, k), summary in summaries.items():
+        got = study.sel(energy=e, k=k)
+        for name in ("frac_at_least_one_step", "n_transition_points", "plateau"):
+            np.testing.assert_array_equal(got[name].values, summary[name].values, err_msg=name)
+    assert "parameter study" in study.attrs["title"] and int(study.attrs["max_steps"]) == 25
+    # a study over k alone: the summaries' energy is held, not a coordinate
+    ks = [(12000.0,), (15000.0,)]
+    one = energy_study.collect_study(
+        [summaries[(800.0, 12000.0)], summaries[(800.0, 15000.0)]], ["k"], ks
+    )
+    assert energy_study.study_axes(one) == ("k",) and "energy" not in one.coords
+    # vertex weights 1/3, 1/6, 1/3, 1/6 of the square mesh
+    np.testing.assert_allclose(one["frac_at_least_one_step"].sel(gait="W").values, [1 / 3, 1 / 2])
+    with pytest.raises(ValueError, match="do not fill the grid.*energy = 840, k = 15000"):
+        energy_study.collect_study([summaries[p] for p in points[1:]], ("energy", "k"), points[1:])
+    with pytest.raises(ValueError, match="more than once"):
+        energy_study.collect_study([summaries[(800.0, 12000.0)]] * 2, ["k"], [ks[0]] * 2)
+    with pytest.raises(ValueError, match="one or two distinct axes"):
+        energy_study.collect_study([summaries[(800.0, 12000.0)]], ("k", "k"), [(1.0, 1.0)])
+    with pytest.raises(ValueError, match="summary at energy = 800"):
+        energy_study.collect_study([summaries[(800.0, 12000.0)]], ["energy"], [(820.0,)])
+
+
 def _study(**variables) -> xr.Dataset:
     energies = [780.0, 800.0, 820.0]
     n = len(energies)
@@ -384,18 +421,54 @@ def test_coexistence_summary_of_known_study():
         n_transition_points=[[0, 3, 0, 5], [2, 1, 0, 0], [4, 0, 0, 1]],
     )
     out = energy_study.coexistence_summary(study)
-    assert out["energies"] == [780.0, 800.0, 820.0]
+    assert out["axes"] == ("energy",)
+    assert out["points"] == [780.0, 800.0, 820.0]
     assert out["plateau"] == {"R": [800.0, 820.0], "W": [780.0, 800.0], "GR": [820.0]}
     assert out["coexist_plateau"] == [800.0]
     assert out["viable"] == {"R": [800.0, 820.0], "W": [780.0, 800.0, 820.0], "GR": [780.0, 800.0]}
     assert out["coexist_viable"] == [800.0, 820.0]
     # 780 J has numbers but no fixed-points dataset: they do not count
-    assert out["fixed_points_energies"] == [800.0, 820.0]
+    assert out["fixed_points_at"] == [800.0, 820.0]
     assert out["self_stable"] == {"R": [800.0, 820.0], "W": [800.0], "GR": [800.0, 820.0]}
     assert out["coexist_self_stable"] == [800.0]
     assert out["walk_to_run"] == [780.0, 820.0]
     assert out["run_to_walk"] == [800.0]
     assert out["transition"]["GR->W"] == [780.0, 800.0]
+
+
+def test_coexistence_summary_of_a_two_axis_study():
+    # the study above, its three energies laid out as (energy, k) = (800, 12e3), (800, 15e3),
+    # (820, 12e3); and a fourth set (820, 15e3) where nothing holds
+    flat = _study(
+        frac_finite_stable=[[0.0, 0.2, 0.0], [0.1, 0.3, 0.0], [0.2, 0.0, 0.1]],
+        has_fixed_points=[0, 1, 1],
+        self_stable_alpha_min=[[70.0, 68.0, np.nan], [71.0, 69.0, 60.0], [72.0, np.nan, 61.0]],
+        n_transition_points=[[0, 3, 0, 5], [2, 1, 0, 0], [4, 0, 0, 1]],
+    )
+    grid = {}
+    for name, var in flat.data_vars.items():
+        rows = np.concatenate([var.values, np.zeros_like(var.values[:1])])
+        if name == "self_stable_alpha_min":
+            rows[-1] = np.nan
+        grid[name] = (("energy", "k", *var.dims[1:]), rows.reshape(2, 2, *var.shape[1:]))
+    study = xr.Dataset(
+        grid,
+        coords={
+            "energy": [800.0, 820.0],
+            "k": [12000.0, 15000.0],
+            "gait": list(GAITS),
+            "pair": list(PAIRS),
+        },
+    )
+    assert energy_study.study_axes(study) == ("energy", "k")
+    out = energy_study.coexistence_summary(study)
+    a, b, c, d = (800.0, 12000.0), (800.0, 15000.0), (820.0, 12000.0), (820.0, 15000.0)
+    assert out["axes"] == ("energy", "k") and out["points"] == [a, b, c, d]
+    assert out["plateau"] == {"R": [b, c], "W": [a, b], "GR": [c]}
+    assert out["coexist_plateau"] == [b]
+    assert out["fixed_points_at"] == [b, c]
+    assert out["coexist_self_stable"] == [b]
+    assert out["walk_to_run"] == [a, c] and out["run_to_walk"] == [b]
 
 
 def test_coexistence_summary_needs_the_variables():

@@ -138,10 +138,10 @@ def test_each_sweep_chunk_is_a_slurm_job(slurm, slurm_run):
     jobs = _slurm_jobs(slurm, run_id)
     assert jobs, f"squeue shows no job named {run_id}"
     assert {j["state"] for j in jobs} == {"COMPLETED"}, jobs
-    # the plugin's comment is rule_<rule>_wildcards_<energy>_<chunk>
+    # the plugin's comment is rule_<rule>_wildcards_<parameter set>_<chunk> (E820_000)
     chunk_jobs = {}
     for job in jobs:
-        match = re.fullmatch(r"rule_sweep_chunk_wildcards_(\d+)_(\d+)", job["comment"])
+        match = re.fullmatch(r"rule_sweep_chunk_wildcards_(E\S+)_(\d{3})", job["comment"])
         if match:
             assert int(match.group(2)) not in chunk_jobs, f"chunk ran twice: {jobs}"
             chunk_jobs[int(match.group(2))] = job["id"]

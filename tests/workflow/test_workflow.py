@@ -39,6 +39,8 @@ N_CHUNKS = CONFIG["sweep"]["chunks"]
 N_POINT = CONFIG["mesh"]["n_vertices"]
 ALPHAS = alpha_grid(CONFIG["alpha"]["min"], CONFIG["alpha"]["max"], CONFIG["alpha"]["count"])
 MAX_STEPS = CONFIG["regions"]["max_steps"]
+#: Sweep jobs of the paper's config (one energy).
+PAPER_CHUNKS = yaml.safe_load((REPO / "config" / "paper.yaml").read_text())["sweep"]["chunks"]
 CHUNK_FILES = [f"results/E820/chunks/maps_{i:03d}.nc" for i in range(N_CHUNKS)]
 PROVENANCE = (
     "param_m",
@@ -250,9 +252,11 @@ def test_lint_is_clean(tmp_path, run_snakemake):
     "extra, jobs",
     [
         (None, {"mesh": 3, "sweep_chunk": 24}),
-        ("paper.yaml", {"mesh": 1, "sweep_chunk": 40}),
+        ("paper.yaml", {"mesh": 1, "sweep_chunk": PAPER_CHUNKS}),
         ("energies.yaml", {"mesh": 7, "sweep_chunk": 56}),
         ("atlas.yaml", {"mesh": 3, "sweep_chunk": 24, "atlas": 1}),
+        # three stiffnesses at 820 J, 4 chunks each, one study
+        ("stiffness.yaml", {"mesh": 3, "sweep_chunk": 12, "energy_study": 1}),
     ],
 )
 def test_shipped_configs_are_valid(tmp_path, extra, jobs, run_snakemake):
@@ -282,13 +286,26 @@ def test_shipped_configs_are_valid(tmp_path, extra, jobs, run_snakemake):
         ({"tolerances": {"atol": 1e100}}, "tolerances.atol"),
         ({"tolerances": {"max_steps": 10**19}}, "tolerances.max_steps"),
         ({"tolerances": {"method": "euler"}}, "tolerances.method"),
+        # parameter studies: an unknown parameter, the energy (whose axis is `energies`),
+        # a bad or missing value, more than two axes, a set with no energy disk
+        ({"study": {"L": [1.0]}}, "study"),
+        ({"study": {"energy": [820.0]}}, "study.energy"),
+        ({"study": {"k": [-5.0]}}, "study.k"),
+        ({"study": {"k": []}}, "study.k"),
+        ({"study": {"k": [12000.0, 12000]}}, "study.k"),
+        ({"study": {"k": ["12000"]}}, "study.k"),
+        ({"study": {}}, "study"),
+        ({"study": {"k": [1.0e4], "m": [70.0], "g": [9.0]}}, "study"),
+        ({"energies": [820.0, 850.0], "study": {"k": [1.0e4], "m": [70.0]}}, "study"),
+        ({"study": {"m": [80.0, 90.0]}}, "E820_m90"),
+        ({"study": {"k": [12000.0]}}, "book_energy"),
     ],
 )
 def test_invalid_config_stops_before_any_job(tmp_path, change, key, run_snakemake):
     config = yaml.safe_load(TEST_CONFIG.read_text())
     for name, value in change.items():
         if isinstance(value, dict):
-            config[name] = {**config[name], **value}
+            config[name] = {**config.get(name, {}), **value}
         else:
             config[name] = value
     bad = tmp_path / "bad.yaml"
@@ -299,6 +316,21 @@ def test_invalid_config_stops_before_any_job(tmp_path, change, key, run_snakemak
     assert key in message, message[-3000:]
     assert "Invalid config" in message or "Missing config" in message, message[-3000:]
     assert not (tmp_path / "results").exists(), "a job ran despite the invalid config"
+    # one line says it all: the key (and the parameter set) and what is wrong
+    (line,) = [x for x in message.splitlines() if "Invalid config" in x or "Missing config" in x]
+    assert key in line, line
+
+
+def test_a_parameter_set_without_a_disk_is_named(tmp_path, run_snakemake):
+    config = {**CONFIG, "study": {"m": [80.0, 90.0]}}
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(config))
+    proc = run_snakemake(tmp_path, "--dry-run", configfile=bad, check=False)
+    lines = [x for x in (proc.stdout + proc.stderr).splitlines() if "Invalid config" in x]
+    assert proc.returncode != 0 and len(lines) == 1, proc.stdout + proc.stderr
+    # the study's key, the set's folder and values, and why (90 kg: the disk starts above 820 J)
+    assert lines[0].startswith("Invalid config value study: parameter set E820_m90 "), lines[0]
+    assert "(energy = 820, m = 90)" in lines[0] and "too low" in lines[0], lines[0]
 
 
 # --- interrupted runs --------------------------------------------------------------------

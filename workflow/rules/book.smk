@@ -19,7 +19,7 @@ BOOK_SOURCES = sorted(
 
 rule book:
     input:
-        targets=final_targets(PER_ENERGY_TARGETS, GLOBAL_TARGETS),
+        targets=final_targets(PER_SET_TARGETS, GLOBAL_TARGETS),
         sources=BOOK_SOURCES,
     output:
         "book/_build/html/index.html",

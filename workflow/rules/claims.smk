@@ -5,20 +5,20 @@ from slipgait.data.paths import ORBITS
 
 rule claims:
     input:
-        maps=energy_path(MAPS),
-        regions=energy_path(REGIONS),
+        maps=pset_path(MAPS),
+        regions=pset_path(REGIONS),
         # the area weights of the fractions of the disk and the triangles of the plateau
-        mesh=energy_path(MESH),
+        mesh=pset_path(MESH),
         # the running basin's explanation rests on the fixed points: the continuation of
         # the symmetric ones and the 2-D orbit search (rules fixed_points and orbits)
-        fixed_points=energy_path(FIXED_POINTS),
-        orbits=energy_path(ORBITS),
+        fixed_points=pset_path(FIXED_POINTS),
+        orbits=pset_path(ORBITS),
     output:
-        energy_path(CLAIMS),
+        pset_path(CLAIMS),
     log:
-        energy_log("claims"),
+        pset_log("claims"),
     benchmark:
-        energy_benchmark("claims"),
+        pset_benchmark("claims"),
     params:
         model=model_params,
         tolerances=tolerance_params,

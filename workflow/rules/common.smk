@@ -20,25 +20,27 @@ from slipgait.data.paths import (
     CHUNK_TEMPLATE,
     CHUNKS_DIR,
     CLAIMS,
-    ENERGY_PATTERN,
-    ENERGY_STUDY,
-    ENERGY_STUDY_FIGURES,
     ENERGY_SUMMARY,
     FIXED_POINTS,
     FIXED_POINTS_FIGURE,
     MAPS,
     MESH,
+    PARAM_SET_PATTERN,
     REGION_FIGURES,
     REGIONS,
+    STUDY_PARAMS,
     TRANSITION_EXAMPLE,
     TRANSITION_FIGURES,
     benchmark_name,
     chunk_label,
-    energy_pattern,
     energy_tag,
     figure_name,
-    format_energy,
+    format_param_set,
     log_name,
+    param_set_pattern,
+    parse_param_set,
+    study_figures,
+    study_name,
 )
 from slipgait.params import Params, Tolerances
 
@@ -61,6 +63,13 @@ def _schema_error(err):
 
 
 def _validate_config(config):
+    study = config.get("study")
+    if isinstance(study, dict) and "energy" in study:
+        # the schema would only say "additional property": say where the energies go
+        raise WorkflowError(
+            "Invalid config key study.energy: the energies of a study are the key energies "
+            "(study takes k, m, r0, g)"
+        )
     try:
         validate(config, "../schemas/config.schema.yaml")
     except WorkflowError as err:
@@ -74,19 +83,7 @@ def _validate_config(config):
         tolerances = Tolerances(**config["tolerances"])
     except ValueError as err:
         raise _config_error("tolerances", str(err)) from None
-    energies = []
-    for energy in config["energies"]:
-        try:
-            Params(**config["params"], energy=energy)
-            energies.append(format_energy(energy))
-        except ValueError as err:
-            raise _config_error("energies", str(err)) from None
-    if len(set(energies)) != len(energies):
-        raise _config_error("energies", f"{config['energies']} name the same folder twice")
-    if format_energy(config["book_energy"]) not in energies:
-        raise _config_error(
-            "book_energy", f"{config['book_energy']!r} is not one of energies {config['energies']}"
-        )
+    axes, psets = _parameter_sets(config)
     alpha = config["alpha"]
     try:
         alpha_grid(alpha["min"], alpha["max"], alpha["count"])
@@ -96,7 +93,60 @@ def _validate_config(config):
         chunk_bounds(alpha["count"], config["sweep"]["chunks"])
     except ValueError as err:
         raise _config_error("sweep.chunks", str(err)) from None
-    return energies, tolerances
+    return axes, psets, tolerances
+
+
+def _study_axes(config):
+    """The study's axes: the energy unless a `study` holds it at one value, then `study`'s."""
+    study = config.get("study") or {}
+    swept = [name for name in STUDY_PARAMS[1:] if name in study]
+    energy = ["energy"] if not study or len(config["energies"]) > 1 else []
+    axes = tuple(energy + swept)
+    if len(axes) > 2:
+        raise _config_error(
+            "study",
+            f"a study grids at most two parameters, here {', '.join(axes)} (energies has "
+            f"{len(config['energies'])} values): give energies one value or study one key",
+        )
+    return axes
+
+
+def _parameter_sets(config):
+    """The study's axes and its parameter sets {folder name: Params keywords}, all checked.
+
+    The sets are the grid of `energies` and the values of `study`; every parameter not in
+    the study is at `params`. Each must be a valid slipgait.Params (a disk at that energy).
+    """
+    study = config.get("study") or {}
+    axes = _study_axes(config)
+    key = "study" if study else "energies"
+    grid = [{"energy": float(e)} for e in config["energies"]]
+    for name in STUDY_PARAMS[1:]:
+        if name in study:
+            grid = [{**point, name: float(v)} for point in grid for v in study[name]]
+    psets = {}
+    for point in grid:
+        values = {**config["params"], **point}
+        where = ", ".join(f"{name} = {value:g}" for name, value in point.items())
+        try:
+            tag = format_param_set(point, config["params"])
+        except ValueError as err:
+            raise _config_error(key, f"parameter set {where}: {err}") from None
+        try:
+            Params(**values)
+        except ValueError as err:
+            raise _config_error(key, f"parameter set {tag} ({where}): {err}") from None
+        if tag in psets:
+            raise _config_error(key, f"two parameter sets name the same folder {tag}")
+        psets[tag] = values
+    book = energy_tag(config["book_energy"])
+    if book not in psets:
+        raise _config_error(
+            "book_energy",
+            f"{config['book_energy']!r} J at params (folder {book}) is not one of the "
+            f"parameter sets {', '.join(psets)} (energies {config['energies']})",
+        )
+    return axes, psets
 
 
 def _canonical(value, schema):
@@ -175,7 +225,7 @@ def _check_existing_results(results):
         print(f"slipgait: damaged result {path} ({reason}); {action}", file=sys.stderr)
 
 
-ENERGIES, TOLERANCES = _validate_config(config)
+STUDY_AXES, PARAM_SETS, TOLERANCES = _validate_config(config)
 _canonicalise(config)
 # the checkout holding this workflow; envs/slipgait.post-deploy.sh installs it (--sdm conda)
 os.environ.setdefault("SLIPGAIT_SOURCE", str(Path(workflow.basedir).resolve().parent))
@@ -185,13 +235,15 @@ if getattr(workflow, "is_main_process", True):  # not in the jobs of a cluster r
     _check_existing_results(RESULTS)
 N_CHUNKS = config["sweep"]["chunks"]
 CHUNKS = [chunk_label(i) for i in range(N_CHUNKS)]
-BOOK_ENERGY = format_energy(config["book_energy"])
-# the folder of the energy the book shows, relative to the results folder (E820)
+# the folder of the energy the book shows (at params), relative to the results folder (E820)
 BOOK_ENERGY_TAG = energy_tag(config["book_energy"])
+# the study's dataset and figures in the results folder (energy_study.nc, k_study.nc, ...)
+STUDY = study_name(STUDY_AXES)
+STUDY_FIGURES = study_figures(STUDY_AXES)
 
 
 wildcard_constraints:
-    energy=ENERGY_PATTERN,
+    pset=PARAM_SET_PATTERN,
     chunk=CHUNK_PATTERN,
 
 
@@ -199,33 +251,33 @@ wildcard_constraints:
 # the book agree on the layout of the results folder.
 
 
-def energy_path(name, energy="{energy}"):
-    """Pattern of the result ``name`` of one energy (slipgait.data.paths.energy_pattern).
+def pset_path(name, pset="{pset}"):
+    """Pattern of the result ``name`` of one parameter set (slipgait.data.paths).
 
-    ``energy`` is the wildcard unless given: a formatted energy, or the escaped wildcard
-    inside ``expand``.
+    ``pset`` is the wildcard unless given: a set's folder name (E820, E820_k12000), or the
+    escaped wildcard inside ``expand``.
     """
-    return energy_pattern(RESULTS, name, energy)
+    return param_set_pattern(RESULTS, name, pset)
 
 
-def energy_log(job, energy="{energy}"):
-    """Log file of a job of one energy (slipgait.data.paths.log_name in the energy folder)."""
-    return energy_path(log_name(job), energy)
+def pset_log(job, pset="{pset}"):
+    """Log file of a job of one parameter set (slipgait.data.paths.log_name in its folder)."""
+    return pset_path(log_name(job), pset)
 
 
-def energy_benchmark(job, energy="{energy}"):
-    """Snakemake benchmark file of a job of one energy (wall time, CPU time, memory)."""
-    return energy_path(benchmark_name(job), energy)
+def pset_benchmark(job, pset="{pset}"):
+    """Snakemake benchmark file of a job of one parameter set (wall time, CPU time, memory)."""
+    return pset_path(benchmark_name(job), pset)
 
 
 def results_path(name):
-    """Path of a result in the results folder itself (results combining every energy)."""
+    """Path of a result in the results folder itself (results combining every set)."""
     return f"{RESULTS}/{name}"
 
 
-def final_targets(per_energy, global_targets):
-    """Every final output: each per-energy name for every energy, then the global ones."""
-    targets = [energy_path(name, energy) for energy in ENERGIES for name in per_energy]
+def final_targets(per_set, global_targets):
+    """Every final output: each per-set name for every parameter set, then the global ones."""
+    targets = [pset_path(name, pset) for pset in PARAM_SETS for name in per_set]
     return targets + [results_path(name) for name in global_targets]
 
 
@@ -234,8 +286,10 @@ def final_targets(per_energy, global_targets):
 
 
 def model_params(wildcards):
-    """Keyword arguments of slipgait.Params for the job's energy."""
-    return {**config["params"], "energy": float(wildcards.energy)}
+    """Keyword arguments of slipgait.Params for the job's parameter set (its folder name)."""
+    # params' key order, then the energy: the text an energy-only study always had
+    values = parse_param_set(wildcards.pset, config["params"])
+    return {**{name: values[name] for name in config["params"]}, "energy": values["energy"]}
 
 
 def tolerance_params(wildcards):

@@ -3,14 +3,14 @@
 
 rule region_figures:
     input:
-        regions=energy_path(REGIONS),
-        mesh=energy_path(MESH),
+        regions=pset_path(REGIONS),
+        mesh=pset_path(MESH),
     output:
-        [energy_path(figure_name(name)) for name in REGION_FIGURES],
+        [pset_path(figure_name(name)) for name in REGION_FIGURES],
     log:
-        energy_log("region_figures"),
+        pset_log("region_figures"),
     benchmark:
-        energy_benchmark("region_figures"),
+        pset_benchmark("region_figures"),
     params:
         model=model_params,
     threads: 1

@@ -1,16 +1,16 @@
 # Stage: symmetric fixed points of the one-step maps R, W and GR on the diameter vy = 0,
 # their eigenvalues and the self-stable angle ranges (slipgait.analyses.fixed_points), on the
 # config's angle grid; independent of the sweep (direct simulation, no mesh).
-#   results_dir/E{energy}/fixed_points.nc, results_dir/E{energy}/figures/fixed_points.png
+#   results_dir/{pset}/fixed_points.nc, results_dir/{pset}/figures/fixed_points.png
 
 rule fixed_points:
     output:
-        dataset=energy_path(FIXED_POINTS),
-        figure=energy_path(figure_name(FIXED_POINTS_FIGURE)),
+        dataset=pset_path(FIXED_POINTS),
+        figure=pset_path(figure_name(FIXED_POINTS_FIGURE)),
     log:
-        energy_log("fixed_points"),
+        pset_log("fixed_points"),
     benchmark:
-        energy_benchmark("fixed_points"),
+        pset_benchmark("fixed_points"),
     params:
         model=model_params,
         tolerances=tolerance_params,
@@ -32,17 +32,17 @@ rule fixed_points:
 # On a coarser angle grid than the continuation (ORBITS_ALPHA_COUNT angles over the same
 # range; 1 degree apart for the default 55-90 degree), to keep the default workflow cheap;
 # orbits.json says which grid it used. The claims read it.
-#   results_dir/E{energy}/orbits.json
+#   results_dir/{pset}/orbits.json
 ORBITS_ALPHA_COUNT = 36
 
 
 rule orbits:
     output:
-        energy_path(ORBITS),
+        pset_path(ORBITS),
     log:
-        energy_log("orbits"),
+        pset_log("orbits"),
     benchmark:
-        energy_benchmark("orbits"),
+        pset_benchmark("orbits"),
     params:
         model=model_params,
         tolerances=tolerance_params,

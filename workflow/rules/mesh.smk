@@ -1,13 +1,13 @@
-# Stage 1: Delaunay mesh of the energy disk of the section, one per energy.
+# Stage 1: Delaunay mesh of the energy disk of the section, one per parameter set.
 
 
 rule mesh:
     output:
-        energy_path(MESH),
+        pset_path(MESH),
     log:
-        energy_log("mesh"),
+        pset_log("mesh"),
     benchmark:
-        energy_benchmark("mesh"),
+        pset_benchmark("mesh"),
     params:
         model=model_params,
         tolerances=tolerance_params,

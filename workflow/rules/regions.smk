@@ -4,14 +4,14 @@
 
 rule regions:
     input:
-        maps=energy_path(MAPS),
-        mesh=energy_path(MESH),
+        maps=pset_path(MAPS),
+        mesh=pset_path(MESH),
     output:
-        energy_path(REGIONS),
+        pset_path(REGIONS),
     log:
-        energy_log("regions"),
+        pset_log("regions"),
     benchmark:
-        energy_benchmark("regions"),
+        pset_benchmark("regions"),
     params:
         model=model_params,
         tolerances=tolerance_params,

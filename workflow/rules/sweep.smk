@@ -5,13 +5,13 @@
 
 rule sweep_chunk:
     input:
-        mesh=energy_path(MESH),
+        mesh=pset_path(MESH),
     output:
-        energy_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}"),
+        pset_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}"),
     log:
-        energy_log("sweep_{chunk}"),
+        pset_log("sweep_{chunk}"),
     benchmark:
-        energy_benchmark("sweep_{chunk}"),
+        pset_benchmark("sweep_{chunk}"),
     params:
         model=model_params,
         tolerances=tolerance_params,
@@ -29,14 +29,14 @@ rule sweep_chunk:
 rule merge_maps:
     input:
         chunks=expand(
-            energy_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}", energy="{{energy}}"), chunk=CHUNKS
+            pset_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}", pset="{{pset}}"), chunk=CHUNKS
         ),
     output:
-        energy_path(MAPS),
+        pset_path(MAPS),
     log:
-        energy_log("merge_maps"),
+        pset_log("merge_maps"),
     benchmark:
-        energy_benchmark("merge_maps"),
+        pset_benchmark("merge_maps"),
     params:
         grid=alpha_params,
     threads: 1

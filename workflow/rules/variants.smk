@@ -25,17 +25,17 @@ VARIANT_TARGETS = [CLAIM_VARIANTS]
 
 rule claim_variants:
     input:
-        maps=energy_path(MAPS, BOOK_ENERGY),
-        regions=energy_path(REGIONS, BOOK_ENERGY),
-        mesh=energy_path(MESH, BOOK_ENERGY),
-        fixed_points=energy_path(FIXED_POINTS, BOOK_ENERGY),
-        orbits=energy_path(ORBITS, BOOK_ENERGY),
+        maps=pset_path(MAPS, BOOK_ENERGY_TAG),
+        regions=pset_path(REGIONS, BOOK_ENERGY_TAG),
+        mesh=pset_path(MESH, BOOK_ENERGY_TAG),
+        fixed_points=pset_path(FIXED_POINTS, BOOK_ENERGY_TAG),
+        orbits=pset_path(ORBITS, BOOK_ENERGY_TAG),
     output:
-        energy_path(CLAIM_VARIANTS, BOOK_ENERGY),
+        pset_path(CLAIM_VARIANTS, BOOK_ENERGY_TAG),
     log:
-        energy_log("claim_variants", BOOK_ENERGY),
+        pset_log("claim_variants", BOOK_ENERGY_TAG),
     benchmark:
-        energy_benchmark("claim_variants", BOOK_ENERGY),
+        pset_benchmark("claim_variants", BOOK_ENERGY_TAG),
     params:
         model={**config["params"], "energy": float(config["book_energy"])},
         tolerances=dict(config["tolerances"]),

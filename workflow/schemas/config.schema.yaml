@@ -9,7 +9,9 @@ additionalProperties: false
 required: [energies, book_energy, params, tolerances, mesh, alpha, sweep, regions]
 properties:
   energies:
-    description: Total energies to study [J]; one results_dir/E{energy}/ folder each.
+    description: >-
+      Total energies to study [J]; one results_dir/E{energy}/ folder each (with a `study`,
+      the energy axis of its grid; a study without an energy axis gives one energy here).
     type: array
     minItems: 1
     uniqueItems: true
@@ -46,6 +48,41 @@ properties:
         type: number
         minimum: 1.0e-3
         maximum: 1.0e+3
+  study:
+    description: >-
+      A parameter study over one or two of k, m, r0, g (their values; optional). The
+      parameter sets are the grid of energies and these values, every other parameter at
+      params; a set whose k, m, r0 or g differs from params gets the folder
+      results_dir/E{energy}_k{k}/ (E820_k12000; slipgait.data.paths.format_param_set), a
+      set at params keeps E{energy}/. With one energy the study's axes are these keys
+      (dataset k_study.nc), with several the energy and one key (energy_k_study.nc);
+      without `study` it is the energy study (energy_study.nc).
+    type: object
+    additionalProperties: false
+    minProperties: 1
+    maxProperties: 2
+    $defs:
+      values:
+        type: array
+        minItems: 1
+        uniqueItems: true
+    properties:
+      m:
+        description: Body masses [kg].
+        allOf: [{$ref: "#/properties/study/$defs/values"}]
+        items: {type: number, $ref: "#/properties/params/properties/m"}
+      k:
+        description: Leg stiffnesses [N m-1].
+        allOf: [{$ref: "#/properties/study/$defs/values"}]
+        items: {type: number, $ref: "#/properties/params/properties/k"}
+      r0:
+        description: Rest lengths of the legs [m].
+        allOf: [{$ref: "#/properties/study/$defs/values"}]
+        items: {type: number, $ref: "#/properties/params/properties/r0"}
+      g:
+        description: Gravitational accelerations [m s-2].
+        allOf: [{$ref: "#/properties/study/$defs/values"}]
+        items: {type: number, $ref: "#/properties/params/properties/g"}
   tolerances:
     description: Integrator settings (slipgait.Tolerances).
     type: object

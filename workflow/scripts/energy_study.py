@@ -1,7 +1,9 @@
-"""Energy study (rules ``energy_summary`` and ``energy_study``).
+"""Parameter study (rules ``energy_summary`` and ``energy_study``).
 
-``energy_summary``: region sizes, plateau angles and stable fixed-point angles of one energy.
-``energy_study``: the summaries of all energies joined along ``energy``, and its figures.
+``energy_summary``: region sizes, plateau angles and stable fixed-point angles of one
+parameter set.
+``energy_study``: the summaries of all parameter sets joined over the study's axes (the
+energy, or one or two of k, m, r0, g), and its figures.
 """
 
 import logging
@@ -11,7 +13,7 @@ from _wflog import run
 
 from slipgait import Params, Tolerances
 from slipgait.analyses.energy_study import coexistence_summary, summarize_energy
-from slipgait.data.energy_study import join_energy_summaries
+from slipgait.data.energy_study import join_study
 from slipgait.data.io import open_dataset, write_netcdf
 from slipgait.data.provenance import with_provenance
 from slipgait.plots.energy_study import write_energy_figures
@@ -49,16 +51,18 @@ def summary(smk) -> None:
 
 
 def study(smk) -> None:
-    ds = join_energy_summaries(list(smk.input.summaries))
-    LOG.info("energies %s J", ds["energy"].values.tolist())
+    axes = tuple(smk.params.axes)
+    ds = join_study(list(smk.input.summaries), axes)
+    for axis in axes:
+        LOG.info("%s: %s", axis, ds[axis].values.tolist())
     for key, value in coexistence_summary(ds).items():
         LOG.info("%s: %s", key, value)
     write_netcdf(ds, smk.output.study)
-    expected = {Path(path).resolve() for path in smk.output.figures}
-    folder = Path(smk.output.figures[0]).parent
-    written = {Path(path).resolve() for path in write_energy_figures(ds, folder)}
-    LOG.info("wrote %s", sorted(str(path) for path in written))
-    missing = expected - written
+    expected = [Path(path) for path in smk.output.figures]
+    names = [path.name for path in expected]
+    written = write_energy_figures(ds, expected[0].parent, names)
+    LOG.info("wrote %s", [str(path) for path in written])
+    missing = {p.resolve() for p in expected} - {p.resolve() for p in written}
     if missing:
         raise RuntimeError(f"write_energy_figures did not write {sorted(str(p) for p in missing)}")
 

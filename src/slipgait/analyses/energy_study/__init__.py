@@ -1,12 +1,13 @@
-"""Energy study: region sizes and self-stable angle ranges against the total energy.
+"""Parameter study: region sizes and self-stable angle ranges against energy, k, m, r0 or g.
 
-The paper works at one energy (820 J). This package measures, for each energy of a parameter
-study, how large the paper's regions of the section S are and which angles of attack keep each
-gait going, so that one can read off at which energies walking (W) and running (R) coexist and
-at which energies a transition between them is possible. Region sizes are in :mod:`.sizes`,
-angle ranges in :mod:`.angles`, the per-energy summary, the study and its reading in
-:mod:`.summary`; the figures are in :mod:`slipgait.plots.energy_study`, the file names in
-:mod:`slipgait.data.paths`.
+The paper works at one parameter set (820 J, Table I). This package measures, for each
+parameter set of a study (the energy study varies the total energy; a study may vary one or
+two of energy, k, m, r0, g), how large the paper's regions of the section S are and which
+angles of attack keep each gait going, so that one can read off where walking (W) and
+running (R) coexist and where a transition between them is possible. Region sizes are in
+:mod:`.sizes`, angle ranges in :mod:`.angles`, the per-set summary in :mod:`.summary`, the
+study over its axes and its reading in :mod:`.study`; the figures are in
+:mod:`slipgait.plots.energy_study`, the file names in :mod:`slipgait.data.paths`.
 
 Definitions (the exact choices; the book's energy-study chapter repeats them). The shared
 terms -- fraction of the disk, plateau, stable set, V(2 degree) -- are those of
@@ -37,7 +38,7 @@ Area fraction of the disk
 ``frac_transition``, ``n_transition_points`` (pair)
     Points with a finite ``transition_alpha`` of the pair (a step of the objective gait from
     E_n, n >= 1, of the start gait into V(2 degree) of the objective gait), as an area fraction
-    and as a vertex count. A transition is *possible* at an energy iff the count is >= 1.
+    and as a vertex count. A transition is *possible* at a parameter set iff the count is >= 1.
 ``plateau`` (gait, alpha), ``plateau_alpha_min`` / ``_max`` / ``_width`` (gait)
     ``plateau`` is 1 at a grid angle alpha iff the gait *has a plateau at alpha*
     (:mod:`slipgait.analyses.terms`): at least one mesh vertex makes ``max_steps``
@@ -51,14 +52,14 @@ Area fraction of the disk
     ((n - 1) * d_alpha for a run of n grid angles, as the regions' viability width), which is
     ``_max - _min`` when the plateau angles form one run. All NaN where there is none.
 ``self_stable_alpha_min`` / ``_max`` / ``_width`` (gait)
-    From the fixed points of the one-step maps (``fixed_points.nc`` of the energy, when the
+    From the fixed points of the one-step maps (``fixed_points.nc`` of the parameter set, when the
     workflow computes it; ``has_fixed_points`` says whether it did): the angle intervals with a
     linearly stable fixed point (:func:`self_stable_ranges`: the bisection-refined intervals
     of :mod:`slipgait.analyses.fixed_points` where recorded, else runs of grid angles with
     ``stable == 1``); their smallest and largest end and their total length [degree]. NaN where
     no stable fixed point was found or there is no fixed-points dataset.
 Coexistence and walk-run transitions (:func:`coexistence_summary`)
-    W and R *coexist* at an energy by a criterion if both gaits meet it there: a plateau
+    W and R *coexist* at a parameter set by a criterion if both gaits meet it there: a plateau
     (``frac_finite_stable > 0``: some vertex at the cap) or stable fixed points (finite
     ``self_stable_alpha_min``). A W -> R transition is possible where the pair W->R has a
     transition point; R -> W where R->GR and GR->W both have one (the regions dataset has no
@@ -74,21 +75,27 @@ from slipgait.analyses.energy_study.angles import (
     self_stable_ranges,
 )
 from slipgait.analyses.energy_study.sizes import FRACTION_NAMES, region_sizes
-from slipgait.analyses.energy_study.summary import (
+from slipgait.analyses.energy_study.study import (
+    STUDY_PARAMS,
     coexistence_summary,
     collect_energy_study,
-    summarize_energy,
+    collect_study,
+    study_axes,
 )
+from slipgait.analyses.energy_study.summary import summarize_energy
 
 __all__ = [
     "FRACTION_NAMES",
+    "STUDY_PARAMS",
     "angle_range",
     "coexistence_summary",
     "collect_energy_study",
+    "collect_study",
     "flagged_intervals",
     "plateau_angles",
     "region_sizes",
     "self_stable_angles",
     "self_stable_ranges",
+    "study_axes",
     "summarize_energy",
 ]

@@ -100,6 +100,10 @@ sphinx:
     # Book would add every .js file found there to every page.)
     mathjax_path: mathjax/tex-mml-chtml.js
     html_extra_path: [_mathjax_extra]
+    # The book's own style sheet, book/_static/slipgait.css (wide tables scroll inside the
+    # article column, cells wrap). Jupyter Book adds book/_static to html_static_path and
+    # every .css file in it to html_css_files by itself, so neither is listed here (a second
+    # entry would link the sheet twice); keep only style sheets in that folder, no .js.
     # myst-nb would load require.js and the ipywidgets manager from CDNs for widget output.
     nb_ipywidgets_js: {}
     # Markdown displayed by a cell (IPython.display.Markdown) is parsed as MyST, with tables.

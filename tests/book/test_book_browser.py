@@ -3,23 +3,35 @@
 Checks per page: no request fails and none leaves the machine (any http(s) request is a
 failure, the book must work offline); no JavaScript error; every image loads; MathJax has
 typeset every formula (no raw TeX delimiters left, no MathJax error); no notebook output is
-an error traceback. Uses Debian's /usr/bin/chromium (CI installs it with apt), never a
-browser downloaded by ``playwright install``.
+an error traceback; no table overflows the article column (it fits, or it scrolls inside its
+own box). The intro page states the headline findings of the results the book was built
+from, checked here against those datasets. Uses Debian's /usr/bin/chromium (CI installs it
+with apt), never a browser downloaded by ``playwright install``.
 """
 
 from __future__ import annotations
 
+import json
 import re
+from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from slipgait.analyses.terms import VERDICTS
+from slipgait.data import paths
+from slipgait.data.io import open_dataset, read_json
+from slipgait.vocabulary import Gait
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking"]
 LOCAL_SCHEMES = ("file:", "data:", "blob:", "about:")
 TIMEOUT_MS = 60_000
 REFRESH = re.compile(r'<meta http-equiv="refresh" content="0; url=([^"]+)"', re.IGNORECASE)
+#: Slack of the table check [CSS px]: sub-pixel rounding of the layout.
+SLACK_PX = 1.0
 
 # Text nodes outside code, scripts and typeset math that still hold TeX delimiters.
 RAW_TEX_JS = r"""() => {
@@ -56,6 +68,37 @@ MATH_JS = """() => ({
   errors: [...document.querySelectorAll('mjx-merror')].map(el => el.textContent.slice(0, 80)),
 })"""
 
+# Every table of the article and the box it is drawn in: the nearest element (the table
+# itself or an ancestor inside the article) that scrolls sideways, else the table. The box
+# must lie inside the article column; a table wider than that box must scroll in it.
+TABLES_JS = """() => {
+  const article = document.querySelector('.bd-article');
+  if (!article) return {column: null, tables: []};
+  const col = article.getBoundingClientRect();
+  const tables = [...article.querySelectorAll('table')].map((table, index) => {
+    let box = table, scrolls = false;
+    for (let el = table; el && el !== article; el = el.parentElement) {
+      if (['auto', 'scroll'].includes(getComputedStyle(el).overflowX)) {
+        box = el; scrolls = true; break;
+      }
+    }
+    const r = box.getBoundingClientRect();
+    return {index, scrolls, left: r.left, right: r.right, clientWidth: box.clientWidth,
+            scrollWidth: box.scrollWidth, tableWidth: table.scrollWidth,
+            text: table.innerText.slice(0, 60)};
+  });
+  return {column: {left: col.left, right: col.right, width: article.clientWidth}, tables};
+}"""
+
+# The text of the intro's "Headline findings" section (MathJax's own text left out).
+HEADLINE_JS = """() => {
+  const section = document.querySelector('#headline-findings');
+  if (!section) return null;
+  const copy = section.cloneNode(true);
+  copy.querySelectorAll('mjx-container, .math').forEach(el => el.remove());
+  return copy.textContent.replace(/\\s+/g, ' ');
+}"""
+
 ERROR_OUTPUTS_JS = """() => [...document.querySelectorAll(
     '.cell_output .output.traceback, .cell_output .output.error, .cell_output .output.stderr')]
   .filter(el => !el.classList.contains('stderr')
@@ -76,6 +119,8 @@ class PageReport:
     raw_tex: list[str] = field(default_factory=list)
     error_outputs: list[str] = field(default_factory=list)
     redirected_to: str | None = None
+    tables: dict = field(default_factory=dict)
+    headline: str | None = None
 
 
 def _visit(context, page_path: Path, html_dir: Path) -> PageReport:
@@ -110,6 +155,8 @@ def _visit(context, page_path: Path, html_dir: Path) -> PageReport:
     report.math = page.evaluate(MATH_JS)
     report.raw_tex = page.evaluate(RAW_TEX_JS)
     report.error_outputs = page.evaluate(ERROR_OUTPUTS_JS)
+    report.tables = page.evaluate(TABLES_JS)
+    report.headline = page.evaluate(HEADLINE_JS)
     page.close()
     return report
 
@@ -189,3 +236,98 @@ def test_mathjax_typesets_every_formula(reports: dict[str, PageReport]) -> None:
 def test_no_error_outputs_in_notebook_cells(reports: dict[str, PageReport]) -> None:
     problems = _problems(reports, "error_outputs")
     assert not problems, "error outputs:\n" + "\n".join(problems)
+
+
+# --------------------------------------------------------------------------- tables
+
+
+def _overflowing(report: PageReport) -> list[str]:
+    """Tables of one page whose box reaches out of the article column, or that are cut."""
+    column, out = report.tables.get("column"), []
+    for t in report.tables.get("tables", []):
+        where = f"{report.name}: table {t['index']} ({t['text']!r})"
+        if t["left"] < column["left"] - SLACK_PX or t["right"] > column["right"] + SLACK_PX:
+            out.append(
+                f"{where}: its box spans [{t['left']:.0f}, {t['right']:.0f}] px, the column "
+                f"[{column['left']:.0f}, {column['right']:.0f}] px"
+            )
+        elif not t["scrolls"] and t["tableWidth"] > t["clientWidth"] + SLACK_PX:
+            out.append(f"{where}: {t['tableWidth']} px wide in a {t['clientWidth']} px box")
+    return out
+
+
+def test_no_table_overflows_its_column(reports: dict[str, PageReport]) -> None:
+    problems = [p for r in reports.values() for p in _overflowing(r)]
+    assert not problems, "tables wider than the article column:\n" + "\n".join(problems)
+
+
+def test_wide_tables_scroll_inside_their_own_box(reports: dict[str, PageReport]) -> None:
+    # The claims page's summary table is wider than the column on any results: the test
+    # above must see a table that needs its scrolling box, or it checks nothing.
+    wide = [
+        (name, t)
+        for name, r in reports.items()
+        for t in r.tables.get("tables", [])
+        if t["tableWidth"] > t["clientWidth"] + SLACK_PX
+    ]
+    assert wide, "no table of the book is wider than its box: the overflow check saw no case"
+    assert all(t["scrolls"] for _, t in wide), [name for name, t in wide if not t["scrolls"]]
+    assert any(name == "notebooks/claims.html" for name, _ in wide)
+
+
+# --------------------------------------------------------------------------- intro
+
+
+def _expected_headlines(results: Path) -> list[str]:
+    """Phrases the intro must state, computed here from the datasets themselves."""
+    energy = paths.book_energy(results)
+    out = []
+    claims_path = paths.result_path(results, energy, paths.CLAIMS)
+    if claims_path.is_file():
+        claims = read_json(claims_path)["claims"]
+        counts = Counter(c["verdict"] for c in claims)
+        out.append(f"of its {len(claims)} quantitative claims")
+        out += [f"{counts.get(v.value, 0)} {v.value}," for v in VERDICTS[:-1]]
+        out.append(f"{counts.get(VERDICTS[-1].value, 0)} {VERDICTS[-1].value}")
+    fp_path = paths.result_path(results, energy, paths.FIXED_POINTS)
+    if fp_path.is_file():
+        summary = json.loads(open_dataset(fp_path).attrs["summary"])
+        for g, s in summary.items():
+            name = f"{Gait.parse(g).title} ({g})"
+            if s["stable_width"] > 0:
+                first = s["stable_ranges"][0]
+                out.append(f"{name} on [{first['alpha_min']:.2f}°, {first['alpha_max']:.2f}°]")
+            else:
+                out.append(name)
+        if all(s["stable_width"] == 0 for s in summary.values()):
+            out.append("no gait has a stable periodic gait")
+    regions_path = paths.result_path(results, energy, paths.REGIONS)
+    if regions_path.is_file():
+        regions = open_dataset(regions_path)
+        s = regions["steps"].sel(gait="R").values
+        out.append(f"running takes on average {s[s >= 1].mean():.1f} steps")
+        ta = regions["transition_alpha"]
+        confirmed = ta.attrs.get("direct_check_confirmed")
+        found = sum(
+            bool(np.isfinite(ta.isel(pair=k).values).any())
+            and (confirmed is None or int(confirmed[k]) > 0)
+            for k in range(ta.sizes["pair"])
+        )
+        out.append(f"{found} of the paper's {ta.sizes['pair']} transitions")
+    example_path = paths.result_path(results, energy, paths.TRANSITION_EXAMPLE)
+    if example_path.is_file():
+        printed = next(r for r in read_json(example_path) if r["name"] == "paper_printed")
+        out.append(f"takes {printed['search']['max_depth']} of 26 steps")
+    return out
+
+
+def test_intro_states_the_headline_findings(
+    reports: dict[str, PageReport], book_results_dir: Path
+) -> None:
+    text = reports["intro.html"].headline
+    assert text, "intro.html has no section 'Headline findings'"
+    text = text.replace("\u2019", "'")  # Sphinx's smart quotes
+    expected = _expected_headlines(Path(book_results_dir))
+    assert len(expected) >= 5, f"the results {book_results_dir} hold too few datasets to check"
+    missing = [phrase for phrase in expected if phrase not in text]
+    assert not missing, f"the intro's findings do not state {missing}:\n{text}"

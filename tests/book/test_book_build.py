@@ -46,6 +46,8 @@ CHAPTERS = [
 MY_PAGES = ["intro", "notebooks/model", "notebooks/performance", "api", "cli", "reproduce"]
 REMOTE = re.compile(r"^(?:[a-z][a-z0-9+.-]*:)?//", re.IGNORECASE)
 CSS_URL = re.compile(r"""(?:url\(\s*['"]?|@import\s+['"])([^'")\s]+)""", re.IGNORECASE)
+#: index.html, which only redirects to the root page.
+REFRESH_ONLY = re.compile(r'<meta http-equiv="refresh"', re.IGNORECASE)
 
 
 class _Refs(HTMLParser):
@@ -280,6 +282,27 @@ def test_no_remote_urls_in_style_sheets(book_html: Path) -> None:
     assert not problems, "\n".join(problems)
 
 
+def test_every_page_links_the_book_style_sheet(book_html: Path, built_pages: list[Path]) -> None:
+    # book/_static/slipgait.css keeps wide tables inside the article column (Jupyter Book
+    # links every .css of book/_static); the browser test checks what it does
+    sheet = book_html / "_static" / "slipgait.css"
+    assert sheet.is_file(), f"{sheet} was not copied into the book"
+    assert sheet.read_text(encoding="utf-8") == (BOOK_DIR / "_static" / "slipgait.css").read_text(
+        encoding="utf-8"
+    )
+    unlinked = [
+        page.relative_to(book_html).as_posix()
+        for page in built_pages
+        if not any(
+            _local_target(page, ref) == sheet.resolve()
+            for ref in _parse(page).resources
+            if ref.split("?")[0].endswith("slipgait.css")
+        )
+        and not REFRESH_ONLY.search(page.read_text(encoding="utf-8"))
+    ]
+    assert not unlinked, f"pages without the book's style sheet: {unlinked}"
+
+
 def test_relative_references_resolve(built_pages: list[Path]) -> None:
     missing = []
     for page in built_pages:
@@ -311,7 +334,9 @@ def test_mathjax_is_served_by_the_book(book_html: Path, built_pages: list[Path])
 
 def test_my_pages_have_their_content(book_html: Path) -> None:
     model = (book_html / "notebooks" / "model.html").read_text(encoding="utf-8")
-    assert "L     = 0.086" in model and "omega = 13.69" in model
+    # the disk's radius and frequency, typeset by MathJax from a cell's Markdown output
+    assert r"\(L = 0.086" in model and r"\omega = 13.69" in model
+    assert "liftoff_before_touchdown" in model  # the table of outcome codes
     assert "r_0\\sin\\alpha" in model and "Decision" in model
     assert "<img" in model
     api = (book_html / "api.html").read_text(encoding="utf-8")

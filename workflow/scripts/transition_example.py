@@ -1,31 +1,20 @@
-"""The paper's 26-step transition example: search, replay, construction, figures
-(rule ``transition_example``)."""
+"""The paper's 26-step transition example: search, replay and construction (rule
+``transition_example``). It needs no other result: it tabulates its own maps, so it runs
+beside the sweep. The figures are drawn by ``transition_figures.py`` and
+``transition_animation.py``."""
 
 import inspect
 import logging
 
-import matplotlib
+import numba
+from _wflog import run
 
-matplotlib.use("Agg")  # the workflow draws to files only
-
-import numba  # noqa: E402
-from _wflog import run  # noqa: E402
-
-from slipgait import Params, Tolerances  # noqa: E402
-from slipgait.analyses.transition_example import analyse  # noqa: E402
-from slipgait.data.io import open_dataset, write_json  # noqa: E402
-from slipgait.data.provenance import provenance_attrs  # noqa: E402
-from slipgait.plots.transition_example import (  # noqa: E402
-    animate_transition,
-    plot_transition_sequence,
-    plot_transition_timeseries,
-)
+from slipgait import Params, Tolerances
+from slipgait.analyses.transition_example import analyse
+from slipgait.data.io import write_json
+from slipgait.data.provenance import provenance_attrs
 
 LOG = logging.getLogger("slipgait.workflow")
-
-# records shown in the time series and the animation, in order of preference
-SERIES = ("paper_corrected_direct", "paper_corrected", "constructed")
-ANIMATED = ("paper_corrected_direct", "constructed")
 
 
 def compute(params: Params, tol: Tolerances, options: dict) -> list[dict]:
@@ -51,32 +40,13 @@ def compute(params: Params, tol: Tolerances, options: dict) -> list[dict]:
     return records
 
 
-def draw(records: list[dict], params: Params, tol: Tolerances, smk) -> None:
-    """The section paths, the time series and the animation."""
-    regions = open_dataset(smk.input.regions)
-    mesh = open_dataset(smk.input.mesh)
-    plot_transition_sequence(records, regions, mesh, params, smk.output.sequence)
-    by_name = {rec["name"]: rec for rec in records}
-    series = [by_name[name] for name in SERIES if name in by_name]
-    if not series:
-        # a small search (the test config) may complete nothing: show the partial replay
-        series = sorted(records, key=lambda rec: -rec["completed_steps"])[:1]
-        LOG.info("no completed example: plotting the partial replay of %s", series[0]["name"])
-    plot_transition_timeseries(series, params, tol, smk.output.timeseries)
-    animated = next((by_name[n] for n in ANIMATED if n in by_name), records[0])
-    LOG.info("animating %s", animated["name"])
-    animate_transition(animated, params, tol, smk.output.gif)
-
-
 def main(smk) -> None:
     params = Params(**smk.params.model)
     tol = Tolerances(**smk.params.tolerances)
     numba.set_num_threads(min(int(smk.threads), numba.config.NUMBA_NUM_THREADS))
     options = dict(smk.params.options)
     LOG.info("options %s", options)
-    records = compute(params, tol, options)
-    write_json(records, smk.output.json)
-    draw(records, params, tol, smk)
+    write_json(compute(params, tol, options), smk.output.json)
 
 
 run(main, snakemake)  # noqa: F821

@@ -11,5 +11,7 @@ alpha:
   max: 90.0
   count: 400
 sweep:
-  chunks: 40
+  # 50 angles per job: each job shares a point's first stance between its angles, so fewer,
+  # wider chunks do less work (10 angles per job cost about 15 % more per map)
+  chunks: 8
 results_dir: results/paper

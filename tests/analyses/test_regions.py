@@ -101,7 +101,7 @@ def test_direct_steps_take_the_best_angle_and_skip_capped_points(monkeypatch):
     def fake(gait, r, vy, alphas_deg, max_steps, params, tol):
         a = np.rint(np.asarray(alphas_deg)).astype(int)
         idx = np.asarray(r, dtype=int)
-        calls.extend(zip(a.tolist(), idx.tolist()))
+        calls.extend(zip(a.tolist(), idx.tolist(), strict=True))
         return np.minimum(table[a, idx], max_steps).astype(np.int16)
 
     monkeypatch.setattr(finite_stability, "constant_alpha_chains", fake)

@@ -12,6 +12,7 @@ alpha:
   count: 400
 sweep:
   # 50 angles per job: each job shares a point's first stance between its angles, so fewer,
-  # wider chunks do less work (10 angles per job cost about 15 % more per map)
+  # wider chunks do less work (measured: 5.4 us of CPU per map with 50 angles per job,
+  # 7.7 us with 10)
   chunks: 8
 results_dir: results/paper

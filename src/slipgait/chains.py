@@ -28,7 +28,9 @@ def constant_alpha_steps(
 ) -> NDArray[np.int16]:
     """Consecutive successful steps of ``gait`` under each constant angle, by simulation.
 
-    Every point with every angle: :func:`constant_alpha_chains` on the grid of pairs.
+    Every point with every angle: :func:`constant_alpha_chains` on the grid of pairs. The
+    parameters are those of :func:`constant_alpha_chains`, except that ``r``, ``vy`` have
+    shape (n_point,) and ``alphas_deg`` shape (n_alpha,), and ``max_steps`` is at least 1.
 
     Returns
     -------

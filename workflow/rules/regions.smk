@@ -16,6 +16,8 @@ rule regions:
         model=model_params,
         tolerances=tolerance_params,
         max_steps=config["regions"]["max_steps"],
+    # the path to the regions, which most results wait for, goes first
+    priority: 10
     threads: config["regions"]["threads"]
     resources:
         mem_mb=regions_mem_mb,

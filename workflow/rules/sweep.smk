@@ -16,6 +16,8 @@ rule sweep_chunk:
         model=model_params,
         tolerances=tolerance_params,
         grid=chunk_params,
+    # the path to the regions, which most results wait for, goes first
+    priority: 10
     threads: config["sweep"]["threads"]
     resources:
         mem_mb=sweep_mem_mb,
@@ -39,6 +41,8 @@ rule merge_maps:
         pset_benchmark("merge_maps"),
     params:
         grid=alpha_params,
+    # the path to the regions, which most results wait for, goes first
+    priority: 10
     threads: 1
     resources:
         mem_mb=merge_mem_mb,

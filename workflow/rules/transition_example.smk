@@ -29,7 +29,10 @@ rule transition_example:
         model={**config["params"], "energy": float(config["book_energy"])},
         tolerances=dict(config["tolerances"]),
         options=TRANSITION_OPTIONS,
-    threads: 2
+    # one core: its search is mostly serial (its CPU time about equals its wall time with two
+    # threads), and a long job without inputs is best started first, beside the sweep
+    threads: 1
+    priority: 50
     resources:
         mem_mb=lambda wildcards, attempt: TRANSITION_MEM_MB * attempt,
         runtime=lambda wildcards, attempt: TRANSITION_MINUTES * attempt,

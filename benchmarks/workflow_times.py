@@ -230,13 +230,15 @@ def readme_block() -> str:
             continue
         rec = json.loads(path.read_text())
         top = ", ".join(
-            f"{row['rule']} {row['wall_s']:.0f} s" for row in rec["rules"][:3] if row["wall_s"]
+            f"{row['rule']} {row['cpu_s']:.0f} s"
+            + (f" ({row['jobs']} jobs)" if row["jobs"] > 1 else "")
+            for row in rec["rules"][:3]
         )
         lines.append(
             f"- {what}: **{rec['wall_s'] / 60:.1f} min** end to end from a fresh clone "
             f"({rec['install_s']:.0f} s install before it), {rec['cpu_s'] / 60:.1f} min of CPU "
             f"time on {rec['cores']} cores, mean load {rec['load_average']['mean']:.1f}, "
-            f"{rec['date_utc']} UTC, commit {rec['commit'][:7]}; longest rules: {top}."
+            f"{rec['date_utc']} UTC, commit {rec['commit'][:7]}; most CPU time: {top}."
         )
     lines += ["", END]
     return "\n".join(lines)

@@ -1,5 +1,6 @@
 """The README's examples run as written, and it needs nothing outside the repository."""
 
+import importlib.util
 import json
 import re
 import subprocess
@@ -55,3 +56,24 @@ def test_console_examples_run_and_print_what_the_readme_shows(tmp_path, command,
 
 def test_readme_needs_nothing_outside_the_repository():
     assert "../" not in README.replace("../.venv", "")
+
+
+def _workflow_times():
+    """benchmarks/workflow_times.py, imported from its path (benchmarks/ is no package)."""
+    path = ROOT / "benchmarks" / "workflow_times.py"
+    spec = importlib.util.spec_from_file_location("workflow_times", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_readme_run_times_are_the_measured_ones():
+    # the block is written by `python benchmarks/workflow_times.py readme` from the measured
+    # runs (benchmarks/workflow_*.json): a hand edit or a stale block fails here
+    times = _workflow_times()
+    text = README
+    assert text.count(times.BEGIN) == 1 and text.count(times.END) == 1
+    block = text[text.index(times.BEGIN) : text.index(times.END) + len(times.END)]
+    assert block == times.readme_block()
+    for name, _ in times.README_RUNS:
+        assert times.results_file(name).exists(), f"no measured run {name!r}"

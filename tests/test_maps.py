@@ -54,6 +54,22 @@ def test_gait_view_turns_other_label_into_wrong_gait(grid):
     assert np.isnan(w["r"][gr["outcome"] == 0]).all()
 
 
+@pytest.mark.parametrize("gait", ["R", "W", "GR"])
+def test_gait_view_of_some_keys_needs_only_them(grid, gait):
+    _, _, _, maps = grid
+    full = slipgait.gait_view(maps, gait)
+    prefix = "R" if gait == "R" else "D"
+    # only the keys asked for (with the label and outcome of the double-support map)
+    source = {f"{prefix}_{k}": maps[f"{prefix}_{k}"] for k in ("r", "outcome")}
+    if prefix == "D":
+        source["D_gait"] = maps["D_gait"]
+    part = slipgait.gait_view(source, gait, keys=("r",))
+    assert list(part) == ["r"]
+    np.testing.assert_array_equal(part["r"], full["r"])
+    with pytest.raises(ValueError, match="unknown step quantities \\['speed'\\]"):
+        slipgait.gait_view(maps, gait, keys=("r", "speed"))
+
+
 def test_wrong_gait_reports_what_happened():
     res = slipgait.step("GR", 0.98, 0.2, 68.0, P)
     assert not res.ok and res.outcome_name == "wrong_gait" and res.gait == "W"

@@ -420,21 +420,31 @@ def _progress_reporter(progress, total: int) -> Callable[[int | None], None]:
     return draw
 
 
-def gait_view(maps: dict[str, NDArray], gait: str) -> dict[str, NDArray]:
+#: The per-step quantities of a map family (``R_<key>``, ``D_<key>`` of a :func:`sweep` result).
+STEP_KEYS = ("r", "vy", "vx", "outcome", "step_time", "step_length", "energy_error")
+
+
+def gait_view(
+    maps: dict[str, NDArray], gait: str, keys: Sequence[str] = STEP_KEYS
+) -> dict[str, NDArray]:
     """The one-step map of one gait from a :func:`sweep` result.
 
     R is the running family; W and GR are the double-support family with the
-    other label turned into the outcome ``wrong_gait`` (and NaN images).
+    other label turned into the outcome ``wrong_gait`` (and NaN images). ``keys`` selects
+    the quantities returned (default :data:`STEP_KEYS`, all); only they need to be in
+    ``maps`` (with ``D_gait`` and ``D_outcome`` for W and GR).
     """
     gait = check_gait(gait)
-    keys = ("r", "vy", "vx", "outcome", "step_time", "step_length", "energy_error")
+    unknown = [k for k in keys if k not in STEP_KEYS]
+    if unknown:
+        raise ValueError(f"unknown step quantities {unknown}: expected some of {STEP_KEYS}")
     if Gait.parse(gait).family is Family.R:
         return {k: np.asarray(maps[f"R_{k}"]) for k in keys}
     label = np.asarray(maps["D_gait"])
     outcome = np.asarray(maps["D_outcome"]).copy()
     wrong = (outcome == Outcome.SUCCESS) & (label != Gait.parse(gait).code)
     outcome[wrong] = Outcome.WRONG_GAIT
-    view = {"outcome": outcome}
+    view = {"outcome": outcome} if "outcome" in keys else {}
     for k in keys:
         if k != "outcome":
             v = np.asarray(maps[f"D_{k}"], dtype=float).copy()

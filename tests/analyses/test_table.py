@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 
 from slipgait import Params, Tolerances, step_arrays, sweep
-from slipgait.analyses.table import OneStepTable, gait_tables, mesh_tables
+from slipgait.analyses.table import OneStepTable, gait_tables, mesh_tables, table_variables
 from slipgait.vocabulary import GAITS, Gait, Outcome
 
 
@@ -85,3 +85,33 @@ def test_mesh_tables_are_sweep_tables(small):
         ref = OneStepTable.from_sweep(out, g, alphas, r, vy)
         np.testing.assert_array_equal(t.success, ref.success)
         np.testing.assert_array_equal(t.r, ref.r)
+
+
+@pytest.mark.parametrize("gait", GAITS)
+def test_table_from_its_variables_only(small, gait):
+    # what the regions read from a maps file: the table is the same without the others
+    params, tol, r, vy, alphas, out, maps = small
+    names = table_variables([gait])
+    assert set(names) <= set(maps.data_vars) and f"{names[0][0]}_step_time" not in names
+    full = OneStepTable.from_maps(maps, gait)
+    part = OneStepTable.from_maps(maps[names], gait)
+    for key in ("success", "r", "vy", "outcome"):
+        np.testing.assert_array_equal(getattr(part, key), getattr(full, key))
+    # without vx in the source, vx is NaN everywhere (a read-only view, not an array)
+    assert part.vx.shape == full.vx.shape and np.isnan(part.vx).all()
+    assert table_variables() == [*table_variables(["R"]), *table_variables(["W", "GR"])]
+
+
+def test_hat_images_are_computed_once_and_read_only(small):
+    params, _, r, vy, alphas, out, _ = small
+    table = OneStepTable.from_sweep(out, "R", alphas, r, vy)
+    rh, vyh = table.hat_images(params)
+    assert table.hat_images(params)[0] is rh
+    expected = params.to_hat(table.r, table.vy)
+    np.testing.assert_array_equal(rh, expected[0])
+    np.testing.assert_array_equal(vyh, expected[1])
+    with pytest.raises(ValueError, match="read-only"):
+        rh[0, 0] = 0.0
+    # another energy: its own images
+    other = Params(energy=params.energy + 10.0)
+    assert table.hat_images(other)[0] is not rh

@@ -131,3 +131,27 @@ def test_write_netcdf_refuses_unregistered_variable(tmp_path):
 def test_nan_to_none_nested():
     doc = {"a": (1.0, float("inf")), 2: [np.float32("nan"), {"b": np.array([np.nan, 3.0])}]}
     assert sio.nan_to_none(doc) == {"a": [1.0, None], "2": [None, {"b": [None, 3.0]}]}
+
+
+def test_open_dataset_only_reads_the_named_variables(tmp_path):
+    path = tmp_path / "maps.nc"
+    ds = _dataset().assign(R_step_length=lambda d: d["R_step_time"] * 3.0)
+    sio.write_netcdf(ds, path)
+    back = sio.open_dataset(path, only=["R_step_length"])
+    assert list(back.data_vars) == ["R_step_length"]
+    # every coordinate is kept, the values are those written
+    assert list(back.coords) == ["alpha"]
+    np.testing.assert_array_equal(back["R_step_length"].values, ds["R_step_length"].values)
+    # the file is closed: it can be replaced at once
+    sio.write_netcdf(ds * 2, path)
+    assert float(sio.open_dataset(path, only=["R_step_time"])["R_step_time"][0, 0]) == 1.0
+
+
+def test_open_dataset_only_names_a_missing_variable(tmp_path):
+    path = tmp_path / "maps.nc"
+    sio.write_netcdf(_dataset(), path)
+    with pytest.raises(ValueError, match=r"lacks the variables \['D_r'\]") as err:
+        sio.open_dataset(path, only=["R_step_time", "D_r"])
+    assert "\n" not in str(err.value)
+    # a missing variable is not a damaged file: the file stays
+    assert path.exists()

@@ -13,6 +13,9 @@ rule mesh:
         tolerances=tolerance_params,
         n_vertices=config["mesh"]["n_vertices"],
     threads: 1
+    # first of all: every sweep waits for its mesh, and it takes a second (without it, a job
+    # without inputs such as fixed_points may take the core the sweep needs)
+    priority: 100
     resources:
         mem_mb=lambda wildcards, attempt: 1000 * attempt,
         runtime=lambda wildcards, attempt: 10 * attempt,

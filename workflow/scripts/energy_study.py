@@ -13,6 +13,7 @@ from _wflog import run
 
 from slipgait import Params, Tolerances
 from slipgait.analyses.energy_study import coexistence_summary, summarize_energy
+from slipgait.analyses.table import table_variables
 from slipgait.data.energy_study import join_study
 from slipgait.data.io import open_dataset, write_netcdf
 from slipgait.data.provenance import with_provenance
@@ -31,7 +32,8 @@ def summary(smk) -> None:
     ds = summarize_energy(
         open_dataset(smk.input.regions),
         open_dataset(smk.input.mesh),
-        open_dataset(smk.input.maps),
+        # the plateau angles read the maps through the one-step tables: only their variables
+        open_dataset(smk.input.maps, only=table_variables()),
         params,
         tol,
         fixed_points=fixed_points,

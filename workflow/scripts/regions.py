@@ -6,6 +6,7 @@ from _wflog import run
 
 from slipgait import Params, Tolerances
 from slipgait.analyses.regions import compute_regions
+from slipgait.analyses.table import table_variables
 from slipgait.data.attrs import apply_cf_attrs
 from slipgait.data.io import open_dataset, write_netcdf
 from slipgait.data.provenance import with_provenance
@@ -16,7 +17,8 @@ LOG = logging.getLogger("slipgait.workflow")
 def main(smk) -> None:
     params = Params(**smk.params.model)
     tol = Tolerances(**smk.params.tolerances)
-    maps = open_dataset(smk.input.maps)
+    # the regions read the maps through the one-step tables: only their variables
+    maps = open_dataset(smk.input.maps, only=table_variables())
     mesh = open_dataset(smk.input.mesh)
     regions = compute_regions(
         maps, mesh, params, tol, max_steps=smk.params.max_steps, threads=smk.threads

@@ -21,8 +21,8 @@ Conventions
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 import xarray as xr
@@ -32,16 +32,25 @@ from slipgait.maps import gait_view, step_arrays, sweep
 from slipgait.params import Params, Tolerances
 from slipgait.vocabulary import GAITS, Gait, is_success
 
-__all__ = ["OneStepTable", "gait_tables", "mesh_tables", "same_points"]
+__all__ = ["OneStepTable", "gait_tables", "mesh_tables", "same_points", "table_variables"]
 
 _IMAGE_KEYS = ("r", "vy", "vx")
-_UNUSED_KEYS = ("step_time", "step_length", "energy_error")
 
 
 def _needed(prefix: str) -> list[str]:
     """Variables of a maps dataset or sweep that one family's table needs."""
     need = [f"{prefix}_{k}" for k in ("r", "vy", "outcome")]
     return need + (["D_gait"] if prefix == "D" else [])
+
+
+def table_variables(gaits: Sequence[str] = GAITS) -> list[str]:
+    """The variables of a maps dataset that the tables of ``gaits`` read (without ``vx``).
+
+    An analysis that reads the maps only through :meth:`OneStepTable.from_maps` can open a
+    maps file with just these (``slipgait.data.io.open_dataset(..., only=...)``).
+    """
+    prefixes = dict.fromkeys(Gait.parse(g).family.prefix for g in gaits)
+    return [v for p in prefixes for v in _needed(p)]
 
 
 @dataclass(frozen=True)
@@ -73,6 +82,7 @@ class OneStepTable:
     vy: NDArray
     vx: NDArray
     outcome: NDArray
+    _hat_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def n_alpha(self) -> int:
@@ -85,9 +95,18 @@ class OneStepTable:
         return int(self.success.shape[1])
 
     def hat_images(self, params: Params) -> tuple[NDArray, NDArray]:
-        """Images in the hat coordinates of the energy disk [m, m], NaN where not successful."""
-        rh, vyh = params.to_hat(self.r, self.vy)
-        return np.asarray(rh, dtype=np.float64), np.asarray(vyh, dtype=np.float64)
+        """Images in the hat coordinates of the energy disk [m, m], NaN where not successful.
+
+        Computed once per ``params`` and returned read-only: the region analyses ask for them
+        several times, and each is an array of the maps' size.
+        """
+        cached = self._hat_cache.get(params)
+        if cached is None:
+            rh, vyh = (np.asarray(v, dtype=np.float64) for v in params.to_hat(self.r, self.vy))
+            rh.setflags(write=False)
+            vyh.setflags(write=False)
+            cached = self._hat_cache[params] = (rh, vyh)
+        return cached
 
     @classmethod
     def from_view(
@@ -106,10 +125,11 @@ class OneStepTable:
         gait = Gait.parse(gait).name
         outcome = np.asarray(view["outcome"]).astype(np.int8, copy=False)
         raw = {k: np.asarray(view[k], dtype=np.float64) for k in _IMAGE_KEYS if k in view}
-        if "vx" not in raw:
-            raw["vx"] = np.full(outcome.shape, np.nan)
         success = is_success(outcome) & np.isfinite(raw["r"]) & np.isfinite(raw["vy"])
         images = {k: np.where(success, v, np.nan) for k, v in raw.items()}
+        if "vx" not in images:
+            # a read-only view, not an array of the maps' size: most analyses never read vx
+            images["vx"] = np.broadcast_to(np.float64(np.nan), outcome.shape)
         return cls(
             gait=gait,
             alphas=np.asarray(alphas, dtype=np.float64),
@@ -150,14 +170,13 @@ class OneStepTable:
         if missing:
             raise ValueError(f"maps lack variables {missing} needed for gait {gait}")
         arrays = {k: np.asarray(sweep[k]) for k in need}
+        keys = ["r", "vy", "outcome"]
         if f"{prefix}_vx" in sweep:
             arrays[f"{prefix}_vx"] = np.asarray(sweep[f"{prefix}_vx"])
-        shape = arrays[need[0]].shape
-        # gait_view wants every per-step key; the table does not use the others
-        for k in ("vx", *_UNUSED_KEYS):
-            arrays.setdefault(f"{prefix}_{k}", np.broadcast_to(np.nan, shape))
-        view = gait_view(arrays, gait)
-        return cls.from_view(gait, {k: view[k] for k in (*_IMAGE_KEYS, "outcome")}, alphas, r0, vy0)
+            keys.append("vx")
+        # only the quantities the table holds: each is an array of the maps' size
+        view = gait_view(arrays, gait, keys=keys)
+        return cls.from_view(gait, view, alphas, r0, vy0)
 
     @classmethod
     def from_maps(cls, maps: xr.Dataset, gait: str) -> OneStepTable:

@@ -331,8 +331,11 @@ def merge_maps(
         diff = settings_differences(ds, first)
         if diff:
             raise ValueError(f"chunk {i} was computed with other settings: {', '.join(diff)}")
+    # in the order of their first angle: contiguous chunks then concatenate already sorted,
+    # and sortby (which copies every variable twice) is needed only for interleaved ones
+    ordered = sorted(chunks, key=lambda ds: float(ds["alpha"].values.min(initial=np.inf)))
     merged = xr.concat(
-        list(chunks),
+        ordered,
         dim="alpha",
         data_vars="all",
         coords="minimal",
@@ -340,7 +343,8 @@ def merge_maps(
         join="exact",
         combine_attrs="override",
     )
-    merged = merged.sortby("alpha")
+    if not np.all(np.diff(merged["alpha"].values) > 0):
+        merged = merged.sortby("alpha")
     alphas = merged["alpha"].values
     if np.unique(alphas).size != alphas.size:
         raise ValueError("chunks overlap: some angle of attack appears more than once")

@@ -49,6 +49,7 @@ import xarray as xr
 from slipgait.data.attrs import apply_cf_attrs
 from slipgait.data.integrity import (
     DamagedFileError,
+    DatasetContentError,
     DiskFullError,
     checksum_path,
     folder_lock,
@@ -331,10 +332,11 @@ def open_dataset(
     *,
     dims: Iterable[str] = (),
     variables: Iterable[str] = (),
+    only: Iterable[str] | None = None,
     verify: bool = True,
     remove_damaged: bool = True,
 ) -> xr.Dataset:
-    """Read a netCDF file written by :func:`write_netcdf` fully into memory, verified.
+    """Read a netCDF file written by :func:`write_netcdf` into memory, verified.
 
     The file is closed on return (no handle stays open, so the file can be
     replaced), and no variable is decoded as a time or time span.
@@ -348,6 +350,10 @@ def open_dataset(
         (:func:`slipgait.data.integrity.verify_dataset`).
     dims, variables : iterable of str, optional
         Further required dimensions and variables.
+    only : iterable of str, optional
+        Read only these data variables (and every coordinate); the others are not
+        decompressed. A large maps file is read in a fraction of the time when an analysis
+        needs a few of its variables. Each must be in the file.
     verify : bool, optional
         Check the file against its checksum file first
         (:func:`slipgait.data.integrity.verify_file`).
@@ -374,8 +380,8 @@ def open_dataset(
     if verify:
         verify_file(file, remove=remove_damaged)
     try:
-        ds = xr.load_dataset(file, engine="netcdf4", decode_times=False, decode_timedelta=False)
-    except FileNotFoundError:
+        ds = _load(file, None if only is None else list(only))
+    except (FileNotFoundError, DatasetContentError):
         raise
     except (OSError, RuntimeError, ValueError) as err:
         first = str(err).splitlines()[0] if str(err) else type(err).__name__
@@ -383,6 +389,22 @@ def open_dataset(
     if kind is not None or dims or variables:
         verify_dataset(ds, kind, dims=dims, variables=variables, path=file)
     return ds
+
+
+def _load(file: Path, only: list[str] | None) -> xr.Dataset:
+    """The dataset of ``file`` in memory, the file closed; ``only``: its data variables read."""
+    with xr.open_dataset(
+        file, engine="netcdf4", decode_times=False, decode_timedelta=False
+    ) as lazy:
+        if only is not None:
+            missing = [v for v in only if v not in lazy.data_vars]
+            if missing:
+                raise DatasetContentError(
+                    f"{file} lacks the variables {missing} (written by another version? delete "
+                    "it and rebuild it)"
+                )
+            lazy = lazy[only]
+        return lazy.load()
 
 
 def _json_default(value: Any) -> Any:

@@ -156,9 +156,7 @@ def plateau_angles(
             if not on_plateau.any():
                 continue
             table = OneStepTable.from_maps(maps, gait)
-            rh_img, vyh_img = (
-                np.asarray(v, dtype=np.float64) for v in params.to_hat(table.r, table.vy)
-            )
+            rh_img, vyh_img = table.hat_images(params)
             for a in range(alphas.size):
                 idx = np.flatnonzero(on_plateau & table.success[a])
                 if idx.size == 0:

@@ -48,6 +48,7 @@ FINAL = [
     f"{E820}/figures/viability.png",
     "results/energy_study.nc",
     f"{E820}/transition_example.json",
+    f"{E820}/planner.json",
 ]
 
 

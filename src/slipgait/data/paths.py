@@ -14,6 +14,7 @@ agree on where things are::
     {results_dir}/E820/fixed_points.nc, figures/fixed_points.png
     {results_dir}/E820/energy_summary.nc
     {results_dir}/E820/transition_example.json, figures/transition_*.png, transition.gif
+    {results_dir}/E820/planner.json (the book energy only)
     {results_dir}/E820/logs/*.log
     {results_dir}/energy_study.nc, figures/energy_study*.png, logs/*.log
     {results_dir}/E820_k12000/... (a parameter set with k other than the config's params)
@@ -63,6 +64,7 @@ __all__ = [
     "MAPS",
     "MESH",
     "PAPER_ENERGY",
+    "PLANNER",
     "REGIONS",
     "REGION_FIGURES",
     "TRANSITION_EXAMPLE",
@@ -110,6 +112,8 @@ FIXED_POINTS = "fixed_points.nc"
 ORBITS = "orbits.json"
 ENERGY_SUMMARY = "energy_summary.nc"
 TRANSITION_EXAMPLE = "transition_example.json"
+#: The planner on the paper's four transitions (slipgait.analyses.planner.example).
+PLANNER = "planner.json"
 CHUNKS_DIR = "chunks"
 FIGURES_DIR = "figures"
 LOGS_DIR = "logs"

@@ -3,8 +3,10 @@
 Modules: :mod:`~slipgait.analyses.planner.targets` (the target set),
 :mod:`~slipgait.analyses.planner.cells` (steps to go on a grid of the disk),
 :mod:`~slipgait.analyses.planner.beam` (the :class:`Planner` and its beam search),
-:mod:`~slipgait.analyses.planner.results` (plans) and
-:mod:`~slipgait.analyses.planner.monte_carlo` (noise and feedback). The one-step results are
+:mod:`~slipgait.analyses.planner.results` (plans),
+:mod:`~slipgait.analyses.planner.monte_carlo` (noise and feedback) and
+:mod:`~slipgait.analyses.planner.example` (the paper's four transitions, as the book shows
+them; the workflow's rule ``planner``). The one-step results are
 :class:`~slipgait.analyses.table.OneStepTable` s, the windows and margins come from
 :mod:`slipgait.analyses.windows`, the steps-to-go field and the beam driver from
 :mod:`slipgait.analyses.search`.

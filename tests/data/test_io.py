@@ -142,6 +142,9 @@ def test_open_dataset_only_reads_the_named_variables(tmp_path):
     # every coordinate is kept, the values are those written
     assert list(back.coords) == ["alpha"]
     np.testing.assert_array_equal(back["R_step_length"].values, ds["R_step_length"].values)
+    # no variable at all: the coordinates alone (e.g. the angle grid of a maps file)
+    grid = sio.open_dataset(path, only=[])
+    assert list(grid.data_vars) == [] and grid["alpha"].values.tolist() == [60.0, 70.0]
     # the file is closed: it can be replaced at once
     sio.write_netcdf(ds * 2, path)
     assert float(sio.open_dataset(path, only=["R_step_time"])["R_step_time"][0, 0]) == 1.0

@@ -15,7 +15,8 @@ LOG = logging.getLogger("slipgait.workflow")
 def main(smk) -> None:
     params = Params(**smk.params.model)
     tol = Tolerances(**smk.params.tolerances)
-    maps = open_dataset(smk.input.maps)
+    # the claims read only the maps' angle grid: no variable is decompressed
+    maps = open_dataset(smk.input.maps, only=[])
     regions = open_dataset(smk.input.regions)
     mesh = open_dataset(smk.input.mesh)
     fixed_points = open_dataset(smk.input.fixed_points)

@@ -18,6 +18,7 @@ from slipgait.analyses.claims.variants import (
     summary_sentences,
 )
 from slipgait.analyses.regions import compute_regions
+from slipgait.analyses.table import table_variables
 from slipgait.data.datasets import alpha_grid, sweep_maps
 from slipgait.data.io import open_dataset, read_json, write_json
 from slipgait.data.provenance import provenance_attrs
@@ -51,7 +52,8 @@ def main(smk) -> None:
     tol = Tolerances(**smk.params.tolerances)
     options = smk.params.options
     threads = smk.threads
-    maps = open_dataset(smk.input.maps)
+    # the variants read the maps through the one-step tables: only their variables
+    maps = open_dataset(smk.input.maps, only=table_variables())
     regions = open_dataset(smk.input.regions)
     mesh = open_dataset(smk.input.mesh)
     fixed_points = open_dataset(smk.input.fixed_points)

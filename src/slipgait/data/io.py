@@ -403,7 +403,8 @@ def _load(file: Path, only: list[str] | None) -> xr.Dataset:
                     f"{file} lacks the variables {missing} (written by another version? delete "
                     "it and rebuild it)"
                 )
-            lazy = lazy[only]
+            # drop the others, so that every coordinate stays (even with no variable read)
+            lazy = lazy.drop_vars([v for v in lazy.data_vars if v not in only])
         return lazy.load()
 
 

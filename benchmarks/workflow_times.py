@@ -125,6 +125,69 @@ def markdown_table(table: list[dict]) -> str:
     return "\n".join(lines)
 
 
+_DATE = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
+_RULE = re.compile(r"^(?:local)?rule (\w+):$")
+_JOBID = re.compile(r"^\s+jobid: (\d+)$")
+_WILDCARDS = re.compile(r"^\s+wildcards: (.*)$")
+_FINISHED = re.compile(r"^Finished jobid: (\d+) \(Rule: (\w+)\)$")
+
+
+def job_timeline(log_text: str) -> list[dict]:
+    """When each job ran, from a Snakemake log: its start and end [s after the first job].
+
+    Snakemake prints a ``[date]`` line before each job it starts and before each
+    ``Finished jobid: N`` line; the times have a resolution of 1 s. Rows (in start order):
+    ``rule``, ``jobid``, ``wildcards``, ``start_s``, ``end_s`` (None if the job never
+    finished); the ``all`` target is left out.
+    """
+    now, pending, jobs = None, None, {}
+    for line in log_text.splitlines():
+        if m := _DATE.match(line):
+            # a new block: a job's start, or the end of one
+            now, pending = dt.datetime.strptime(m.group(1), "%a %b %d %H:%M:%S %Y"), None
+        elif (m := _RULE.match(line)) and now is not None:
+            pending = {"rule": m.group(1), "start": now, "wildcards": ""}
+        elif pending is not None and (m := _WILDCARDS.match(line)):
+            pending["wildcards"] = m.group(1)
+        elif pending is not None and (m := _JOBID.match(line)):
+            jobs[int(m.group(1))] = pending
+        elif (m := _FINISHED.match(line)) and int(m.group(1)) in jobs:
+            jobs[int(m.group(1))]["end"] = now
+    if not jobs:
+        return []
+    origin = min(job["start"] for job in jobs.values())
+    rows = [
+        {
+            "rule": job["rule"],
+            "jobid": jobid,
+            "wildcards": job["wildcards"],
+            "start_s": (job["start"] - origin).total_seconds(),
+            "end_s": (job["end"] - origin).total_seconds() if "end" in job else None,
+        }
+        for jobid, job in jobs.items()
+        if job["rule"] != "all"
+    ]
+    return sorted(rows, key=lambda row: (row["start_s"], row["jobid"]))
+
+
+def run_settings(clone: Path, configfile: str | None) -> dict:
+    """What a run computes, from its configs: energies, book energy, mesh and angle grid."""
+    config = yaml.safe_load((clone / "config/config.yaml").read_text())
+    if configfile:
+        for key, value in (yaml.safe_load((clone / configfile).read_text()) or {}).items():
+            if isinstance(value, dict) and isinstance(config.get(key), dict):
+                config[key] = {**config[key], **value}
+            else:
+                config[key] = value
+    return {
+        "energies": [float(e) for e in config["energies"]],
+        "book_energy": float(config["book_energy"]),
+        "n_vertices": int(config["mesh"]["n_vertices"]),
+        "alpha_count": int(config["alpha"]["count"]),
+        "study": config.get("study"),
+    }
+
+
 class LoadSampler:
     """The 1-minute load average, sampled every ``every`` seconds in a thread."""
 
@@ -177,6 +240,7 @@ def measure(configfile: str | None, name: str, cores: int, keep: bool, copy: lis
         wall = _timed(cmd, clone, work / "snakemake.log", env)
     results = clone / _results_dir(clone, configfile)
     table = rule_table(read_benchmarks(results))
+    timeline = job_timeline((work / "snakemake.log").read_text(errors="replace"))
     record = {
         "name": name,
         "command": " ".join(cmd),
@@ -188,7 +252,9 @@ def measure(configfile: str | None, name: str, cores: int, keep: bool, copy: lis
         "wall_s": wall,
         "cpu_s": sum(row["cpu_s"] for row in table),
         "load_average": {"samples": load.samples, "mean": _mean(load.samples)},
+        "computes": run_settings(clone, configfile),
         "rules": table,
+        "timeline": timeline,
         "method": (
             "fresh git clone of the committed HEAD, new venv and pip install (install_s), then "
             "the command in the clone (wall_s, from start to exit, numba compiling its cache "
@@ -234,6 +300,13 @@ def readme_block() -> str:
             + (f" ({row['jobs']} jobs)" if row["jobs"] > 1 else "")
             for row in rec["rules"][:3]
         )
+        computes = rec.get("computes")
+        if computes:
+            energies = ", ".join(f"{e:g}" for e in computes["energies"])
+            what += (
+                f" — {energies} J at {computes['n_vertices']:,} mesh vertices × "
+                f"{computes['alpha_count']} angles"
+            )
         lines.append(
             f"- {what}: **{rec['wall_s'] / 60:.1f} min** end to end from a fresh clone "
             f"({rec['install_s']:.0f} s install before it), {rec['cpu_s'] / 60:.1f} min of CPU "

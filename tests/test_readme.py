@@ -77,3 +77,53 @@ def test_readme_run_times_are_the_measured_ones():
     assert block == times.readme_block()
     for name, _ in times.README_RUNS:
         assert times.results_file(name).exists(), f"no measured run {name!r}"
+
+
+SNAKEMAKE_LOG = """\
+[Tue Dec 15 11:59:09 2026]
+localrule mesh:
+    output: results/E820/mesh.nc
+    jobid: 3
+    wildcards: pset=E820
+    priority: 100
+Select jobs to execute...
+[Tue Dec 15 11:59:09 2026]
+localrule transition_example:
+    jobid: 18
+[Tue Dec 15 11:59:11 2026]
+Finished jobid: 3 (Rule: mesh)
+1 of 3 steps (33%) done
+[Tue Dec 15 11:59:11 2026]
+localrule sweep_chunk:
+    jobid: 2
+    wildcards: pset=E820, chunk=000
+[Tue Dec 15 12:00:05 2026]
+Finished jobid: 2 (Rule: sweep_chunk)
+[Tue Dec 15 12:02:55 2026]
+Finished jobid: 18 (Rule: transition_example)
+[Tue Dec 15 12:02:55 2026]
+localrule all:
+    jobid: 0
+[Tue Dec 15 12:02:55 2026]
+Finished jobid: 0 (Rule: all)
+"""
+
+
+def test_job_timeline_from_a_snakemake_log():
+    rows = _workflow_times().job_timeline(SNAKEMAKE_LOG)
+    assert [(r["rule"], r["wildcards"], r["start_s"], r["end_s"]) for r in rows] == [
+        ("mesh", "pset=E820", 0.0, 2.0),
+        ("transition_example", "", 0.0, 226.0),
+        ("sweep_chunk", "pset=E820, chunk=000", 2.0, 56.0),
+    ]
+    # a job still running when the log ends has no end
+    cut = SNAKEMAKE_LOG[: SNAKEMAKE_LOG.index("[Tue Dec 15 12:02:55")]
+    assert _workflow_times().job_timeline(cut)[1]["end_s"] is None
+
+
+def test_run_settings_merge_the_configs():
+    settings = _workflow_times().run_settings(ROOT, "config/paper.yaml")
+    assert settings["energies"] == [820.0] and settings["alpha_count"] == 400
+    assert settings["n_vertices"] == 65896
+    default = _workflow_times().run_settings(ROOT, None)
+    assert default["energies"] != settings["energies"] and default["n_vertices"] < 65896

@@ -20,6 +20,9 @@ exclude_patterns: [_build, _vendor, _mathjax_extra, "**/node_modules", "**.ipynb
 execute:
   # Notebooks read the workflow's datasets from $SLIPGAIT_RESULTS (set by build.py) and
   # are re-executed on every build, so the book always shows the current results.
+  # build.py executes them itself, --jobs at a time, with the settings below, into a new
+  # jupyter-cache, and its staged copy of this file says `execute_notebooks: cache` (myst-nb
+  # takes the outputs from there). "off" here: build.py executes nothing either.
   execute_notebooks: force
   allow_errors: false  # a cell that raises fails the build
   timeout: 900  # [s] per cell

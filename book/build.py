@@ -13,13 +13,23 @@ folder, so this script stages one source tree and builds it:
 2. ``<out>/_build/source`` receives a copy of ``book/`` and of ``notebooks/*.md`` (as
    ``notebooks/<name>.md``), a ``_toc.yml`` that keeps only the pages of ``book/_toc.yml``
    whose file exists, and ``_mathjax_extra/_static/mathjax/`` linking to MathJax's files.
-3. ``jupyter-book build --warningiserror --keep-going --all`` builds it into
-   ``<out>/_build/html``; notebooks are executed with ``SLIPGAIT_RESULTS`` (the results
-   folder) and ``SLIPGAIT_REPO_ROOT`` (the repository) in their environment.
+3. Every staged page that is a MyST notebook with code cells is executed, ``--jobs N`` at a
+   time (each in its own kernel; the longest of the previous build first), with
+   ``SLIPGAIT_RESULTS`` (the results folder) and ``SLIPGAIT_REPO_ROOT`` (the repository) in
+   its environment, in its staged folder, with the timeout and ``allow_errors`` of
+   ``execute`` in ``_config.yml``. The executed notebooks go into a new jupyter-cache,
+   ``<out>/_build/.jupyter_cache``, and the staged ``_config.yml`` says
+   ``execute_notebooks: cache``: myst-nb takes every page's outputs from there instead of
+   executing the notebooks again one after another, and the pages stay the ``.md`` files
+   (same HTML as when myst-nb executes them). A cell that raises stops the build here with
+   the notebook, the cell and the error on one line, then the traceback.
+4. ``jupyter-book build --warningiserror --keep-going --all`` builds it into
+   ``<out>/_build/html``.
 
 Usage::
 
     python book/build.py --results results        # HTML in book/_build/html
+    python book/build.py --results results --jobs 1  # one notebook at a time
     SLIPGAIT_RESULTS=results python book/build.py
     python book/build.py --write-mathjax-manifest # after changing MathJax's version
 
@@ -27,8 +37,9 @@ Usage::
 ``integrity`` (SHA-512) names, read from npm's cache (``npm cache add mathjax@VERSION`` puts it
 there) and checked against that SHA-512 first, so the manifest never comes from a damaged install.
 
-The exit status is non-zero when any step fails, including any Sphinx warning or a
-notebook cell that raises.
+``--jobs`` defaults to the number of CPUs this process may use; the HTML does not depend on
+it. The exit status is non-zero when any step fails, including any Sphinx warning or a
+notebook cell that raises (2 for a ``--jobs`` that is not a positive integer).
 
 Adding a chapter: write ``notebooks/<name>.md`` as a MyST markdown notebook (jupytext header
 with ``format_name: myst`` and the ``python3`` kernelspec, cells in ``{code-cell} ipython3``
@@ -40,6 +51,7 @@ already). A notebook missing from the TOC stops the build with a message naming 
 from __future__ import annotations
 
 import argparse
+import asyncio
 import base64
 import copy
 import fcntl
@@ -53,10 +65,18 @@ import shutil
 import subprocess
 import sys
 import tarfile
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
+import jupytext
 import yaml
+from jupyter_cache import get_cache
+from jupyter_cache.base import CacheBundleIn
+from nbclient import NotebookClient
+from nbclient.exceptions import CellExecutionError
 
 BOOK_DIR = Path(__file__).resolve().parent
 REPO_ROOT = BOOK_DIR.parent
@@ -434,7 +454,190 @@ def stage_source(stage: Path, mathjax_es5: Path, notebooks_dir: Path | None = No
     return stage
 
 
-def build_book(results_dir: Path, out_dir: Path, *, notebooks_dir: Path | None = None) -> Path:
+def _myst_notebook(path: Path) -> Any | None:
+    """The notebook of a staged MyST page that has code cells, else None (plain Markdown)."""
+    if path.suffix != ".md" or not path.is_file():
+        return None
+    nb = jupytext.read(path)
+    fmt = nb.metadata.get("jupytext", {}).get("text_representation", {}).get("format_name")
+    # the test myst-nb applies: a jupytext "myst" header makes a page a notebook
+    if fmt != "myst" or "kernelspec" not in nb.metadata:
+        return None
+    return nb if any(cell.cell_type == "code" for cell in nb.cells) else None
+
+
+def _execution_settings(stage: Path) -> dict[str, Any]:
+    """The ``execute`` section of the staged ``_config.yml``, with myst-nb's defaults."""
+    config = yaml.safe_load((stage / "_config.yml").read_text(encoding="utf-8")) or {}
+    settings = {"execute_notebooks": "auto", "timeout": 30, "allow_errors": False}
+    settings.update(config.get("execute") or {})
+    return settings
+
+
+def _cell_failure(name: str, nb: Any, exc: BaseException, tail: int = 25) -> str:
+    """One line naming the notebook, the cell and its error, then the traceback's tail."""
+    code_cells = [cell for cell in nb.cells if cell.cell_type == "code"]
+    failed = next(
+        (
+            (number, cell)
+            for number, cell in enumerate(code_cells, start=1)
+            if any(out.get("output_type") == "error" for out in cell.get("outputs", []))
+        ),
+        None,
+    )
+    if isinstance(exc, CellExecutionError):
+        error = f"{exc.ename}: {exc.evalue}"
+    else:  # a timeout or a dead kernel
+        error = f"{type(exc).__name__}: {str(exc).strip().splitlines()[0] if str(exc) else ''}"
+    where = ""
+    if failed is not None:
+        first = failed[1].source.strip().splitlines()
+        where = f" in code cell {failed[0]}" + (f" ({first[0][:60]!r})" if first else "")
+    lines = _ANSI.sub("", str(exc)).rstrip().splitlines()
+    return f"notebook {name} failed{where}: {error}\n" + "\n".join(
+        ["    " + line for line in lines[-tail:]]
+    )
+
+
+def _execute_page(
+    stage: Path, name: str, settings: dict[str, Any], env: dict[str, str]
+) -> tuple[str, float, Any, str | None]:
+    """Execute one staged notebook, in its folder as ``run_in_temp: false`` says.
+
+    Returns the page's name, the time it took [s], the executed notebook and the failure
+    message (None on success).
+    """
+    path = stage / name
+    nb = _myst_notebook(path)
+    start = time.perf_counter()
+    execution = nb.metadata.get("execution", {})  # per-notebook overrides, as myst-nb allows
+    with tempfile.TemporaryDirectory() as tmp:
+        cwd = tmp if settings.get("run_in_temp") else str(path.parent)
+        client = NotebookClient(
+            nb,
+            timeout=execution.get("timeout", settings["timeout"]),
+            allow_errors=execution.get("allow_errors", settings["allow_errors"]),
+            resources={"metadata": {"path": cwd}},
+            # timing metadata in the cells would change the hash that myst-nb matches
+            record_timing=False,
+        )
+        try:
+            # one event loop per worker thread; each kernel is a process of its own
+            asyncio.run(client.async_execute(env=env))
+        except Exception as exc:  # noqa: BLE001 - reported with the notebook's name
+            return name, time.perf_counter() - start, nb, _cell_failure(name, nb, exc)
+    return name, time.perf_counter() - start, nb, None
+
+
+def execute_notebooks(
+    stage: Path,
+    env: dict[str, str],
+    cache_dir: Path,
+    jobs: int = 1,
+    times_file: Path | None = None,
+) -> dict[str, float]:
+    """Execute the staged notebooks, ``jobs`` at a time, into a new jupyter-cache.
+
+    Every page of the staged TOC that is a MyST notebook with code cells is read with
+    jupytext and executed with nbclient in its staged folder (``run_in_temp: false``), with
+    the timeout and ``allow_errors`` of ``execute`` in ``_config.yml``. The executed
+    notebooks go into the jupyter-cache ``cache_dir`` (emptied first), where myst-nb's
+    ``execute_notebooks: cache`` finds them by their code cells: the pages stay the staged
+    ``.md`` files. Plain Markdown pages are not executed. The longest notebooks of the
+    previous build (``times_file``) start first, then the largest files.
+
+    Parameters
+    ----------
+    stage : Path
+        The staged source, from :func:`stage_source`.
+    env : dict
+        Environment of the kernels (``SLIPGAIT_RESULTS`` among them).
+    cache_dir : Path
+        The jupyter-cache folder to (re)create.
+    jobs : int, optional
+        Number of notebooks executed at once (each in its own kernel process).
+    times_file : Path, optional
+        JSON file of each notebook's execution time [s], read to order the work and
+        rewritten when every notebook succeeded.
+
+    Returns
+    -------
+    dict
+        Execution time [s] of each executed page (its staged path, e.g. ``notebooks/x.md``).
+
+    Raises
+    ------
+    BookBuildError
+        If a notebook raises (after the others have run): one line per failed notebook
+        naming it, its cell and the error, followed by the traceback's last lines.
+    """
+    settings = _execution_settings(stage)
+    pages = [
+        f"{name}.md"
+        for name in toc_files(load_toc(stage / "_toc.yml"))
+        if _myst_notebook(stage / f"{name}.md") is not None
+    ]
+    known: dict[str, float] = {}
+    if times_file is not None and times_file.is_file():
+        known = json.loads(times_file.read_text(encoding="utf-8"))
+    # longest first (previous build's times; unknown ones first, larger files first)
+    pages.sort(key=lambda p: (-known.get(p, float("inf")), -(stage / p).stat().st_size))
+    if cache_dir.exists():
+        shutil.rmtree(cache_dir)
+    cache = get_cache(str(cache_dir))
+    times: dict[str, float] = {}
+    failures = []
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = [pool.submit(_execute_page, stage, page, settings, env) for page in pages]
+        for future in as_completed(futures):
+            name, seconds, nb, failure = future.result()
+            times[name] = round(seconds, 2)
+            print(f"{'failed' if failure else 'executed'} {name} in {seconds:.1f} s", flush=True)
+            if failure:
+                failures.append(failure)
+                continue
+            # written here, in one thread: the cache is one SQLite database
+            bundle = CacheBundleIn(nb, str(stage / name), data={"execution_seconds": seconds})
+            cache.cache_notebook_bundle(bundle, check_validity=False, overwrite=True)
+    if failures:
+        raise BookBuildError("\n".join(sorted(failures)))
+    if times_file is not None:
+        times_file.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n")
+    return times
+
+
+def _config_from_cache(stage: Path, cache_dir: Path) -> None:
+    """Make the staged ``_config.yml`` take the outputs from ``cache_dir``, never execute."""
+    path = stage / "_config.yml"
+    config = yaml.safe_load(path.read_text(encoding="utf-8"))
+    config.setdefault("execute", {}).update(execute_notebooks="cache", cache=str(cache_dir))
+    header = "# Written by book/build.py from book/_config.yml: outputs from the cache.\n"
+    path.write_text(header + yaml.safe_dump(config, sort_keys=False), encoding="utf-8")
+
+
+def unexecuted_pages(cache_dir: Path) -> list[str]:
+    """Notebooks that myst-nb had to execute itself (not matched in ``cache_dir``).
+
+    myst-nb adds a notebook to the cache's project before executing it; the build's own
+    executions never do. Empty when every page's outputs came from :func:`execute_notebooks`.
+    """
+    return sorted(record.uri for record in get_cache(str(cache_dir)).list_project_records())
+
+
+def _jobs(value: Any) -> int:
+    """A positive number of parallel notebook executions, or a one-line ValueError."""
+    try:
+        jobs = int(str(value), 10)
+    except ValueError:
+        jobs = 0
+    if jobs < 1:
+        raise ValueError(f"--jobs must be a positive integer, got {str(value)!r}")
+    return jobs
+
+
+def build_book(
+    results_dir: Path, out_dir: Path, *, notebooks_dir: Path | None = None, jobs: int = 1
+) -> Path:
     """Build the HTML book with warnings as errors and notebooks executed.
 
     Parameters
@@ -444,9 +647,13 @@ def build_book(results_dir: Path, out_dir: Path, *, notebooks_dir: Path | None =
         environment variable ``SLIPGAIT_RESULTS`` (passed as an absolute path).
     out_dir : Path
         Build root: the staged source goes to ``out_dir/_build/source`` and the HTML to
-        ``out_dir/_build/html`` (both replaced).
+        ``out_dir/_build/html`` (both replaced); ``out_dir/_build/notebook_times.json``
+        keeps each notebook's execution time [s], so the next build starts the longest first.
     notebooks_dir : Path, optional
         Folder of the notebooks; the repository's ``notebooks/`` by default.
+    jobs : int, optional
+        Number of notebooks executed at once (:func:`execute_notebooks`); the HTML does not
+        depend on it.
 
     Returns
     -------
@@ -456,10 +663,11 @@ def build_book(results_dir: Path, out_dir: Path, *, notebooks_dir: Path | None =
     Raises
     ------
     ValueError
-        If ``results_dir`` is not an existing folder.
+        If ``results_dir`` is not an existing folder or ``jobs`` is not a positive integer.
     BookBuildError
-        If npm, staging or Jupyter Book fails (any warning counts as a failure).
+        If npm, staging, a notebook or Jupyter Book fails (any warning counts as a failure).
     """
+    jobs = _jobs(jobs)
     results_dir = Path(results_dir).resolve()
     if not results_dir.is_dir():
         raise ValueError(f"results folder {str(results_dir)!r} does not exist")
@@ -473,8 +681,13 @@ def build_book(results_dir: Path, out_dir: Path, *, notebooks_dir: Path | None =
     env["SLIPGAIT_RESULTS"] = str(results_dir)
     env["SLIPGAIT_REPO_ROOT"] = str(REPO_ROOT)
     env.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
-    # Run Jupyter Book with this interpreter, so the notebook kernel ("python3", whose
-    # kernel.json says "python") is this interpreter too.
+    cache_dir = build_dir / ".jupyter_cache"
+    executed_here = _execution_settings(stage)["execute_notebooks"] != "off"
+    if executed_here:
+        # Executed here, in parallel, instead of one after another by myst-nb; the kernel
+        # ("python3", whose kernel.json says "python") is this interpreter.
+        execute_notebooks(stage, env, cache_dir, jobs, build_dir / "notebook_times.json")
+        _config_from_cache(stage, cache_dir)
     cmd = [
         sys.executable,
         "-c",
@@ -493,11 +706,18 @@ def build_book(results_dir: Path, out_dir: Path, *, notebooks_dir: Path | None =
             f"jupyter-book build failed (exit {done.returncode}); the first warning or "
             "error in the output above is the cause" + _notebook_errors(html_dir)
         )
+    late = unexecuted_pages(cache_dir) if executed_here else []
+    if late:  # right pages, but executed one after another: the cache missed them
+        print(f"book: myst-nb executed {', '.join(late)} again (no cache match)", file=sys.stderr)
     return html_dir
 
 
 def _notebook_errors(html_dir: Path, tail: int = 25) -> str:
-    """The last lines of each notebook's saved traceback (myst-nb writes reports/*.err.log)."""
+    """The last lines of each notebook's saved traceback (myst-nb writes reports/*.err.log).
+
+    Only when myst-nb executed a notebook itself (``execute_notebooks`` left on in a
+    staged configuration that build.py did not execute first).
+    """
     logs = sorted((html_dir / "reports").rglob("*.err.log")) if html_dir.is_dir() else []
     text = ""
     for log in logs:
@@ -509,8 +729,9 @@ def _notebook_errors(html_dir: Path, tail: int = 25) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command-line entry point: ``python book/build.py [--results DIR] [--out DIR]``.
+    """Command-line entry point: ``python book/build.py [--results DIR] [--out DIR] [--jobs N]``.
 
+    ``--jobs N`` executes N notebooks at once (default: the CPUs this process may use).
     ``--notebooks DIR`` builds the book with the notebooks of another folder (for example
     a subset of the chapters while writing one).
 
@@ -522,7 +743,7 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 when the book was built, 1 otherwise.
+        Exit status: 0 when the book was built, 2 for a bad ``--jobs``, 1 otherwise.
     """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -544,6 +765,13 @@ def main(argv: list[str] | None = None) -> int:
         help="folder of the MyST notebooks to include (default: the repository's notebooks/)",
     )
     parser.add_argument(
+        "--jobs",
+        default=str(len(os.sched_getaffinity(0))),
+        metavar="N",
+        help="notebooks executed at once, each in its own kernel (default: the CPUs this "
+        "process may use)",
+    )
+    parser.add_argument(
         "--write-mathjax-manifest",
         action="store_true",
         help="rewrite book/mathjax.sha256 from the locked MathJax tarball in npm's cache",
@@ -557,7 +785,12 @@ def main(argv: list[str] | None = None) -> int:
             return 1
         return 0
     try:
-        html = build_book(args.results, args.out, notebooks_dir=args.notebooks)
+        jobs = _jobs(args.jobs)
+    except ValueError as exc:
+        print(f"book build: {exc}", file=sys.stderr)
+        return 2
+    try:
+        html = build_book(args.results, args.out, notebooks_dir=args.notebooks, jobs=jobs)
     except (BookBuildError, ValueError) as exc:
         print(f"book build failed: {exc}", file=sys.stderr)
         return 1

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -209,15 +210,30 @@ def test_api_modules_walks_packages_without_private_or_excluded_modules() -> Non
     assert "Params" in members and "GAITS" not in members  # constants are not identities
 
 
+NOTEBOOK_HEADER = (REPO_ROOT / "notebooks" / "model.md").read_text(encoding="utf-8")
+NOTEBOOK_HEADER = NOTEBOOK_HEADER[: NOTEBOOK_HEADER.index("---", 3) + 3] + "\n\n"
+
+
+def _code(*cells: str) -> str:
+    return "".join(f"```{{code-cell}} ipython3\n{cell}\n```\n\n" for cell in cells)
+
+
 @pytest.mark.parametrize(
-    "broken",
+    ("broken", "message"),
     [
-        pytest.param("```{code-cell} ipython3\nraise RuntimeError('boom')\n```\n", id="cell-error"),
-        pytest.param("See {doc}`no_such_page`.\n", id="sphinx-warning"),
+        pytest.param(
+            _code("x = 1", "raise RuntimeError('boom')"),
+            r"^notebook notebooks/model\.md failed in code cell 2 \(.*boom.*\): "
+            r"RuntimeError: boom\n(.*\n)*.*RuntimeError: boom",
+            id="cell-error",
+        ),
+        pytest.param(
+            "See {doc}`no_such_page`.\n", "jupyter-book build failed", id="sphinx-warning"
+        ),
     ],
 )
 def test_build_fails_on_a_cell_error_or_a_warning(
-    book_build: ModuleType, tmp_path: Path, broken: str
+    book_build: ModuleType, tmp_path: Path, broken: str, message: str
 ) -> None:
     notebooks = tmp_path / "notebooks"
     notebooks.mkdir()
@@ -228,8 +244,126 @@ def test_build_fails_on_a_cell_error_or_a_warning(
     )
     results = tmp_path / "results"
     results.mkdir()
-    with pytest.raises(book_build.BookBuildError, match="jupyter-book build failed"):
-        book_build.build_book(results, tmp_path / "out", notebooks_dir=notebooks)
+    with pytest.raises(book_build.BookBuildError, match=message):
+        book_build.build_book(results, tmp_path / "out", notebooks_dir=notebooks, jobs=2)
+
+
+# ------------------------------------------------------------- notebooks executed in parallel
+
+
+def _stage_notebooks(book_build: ModuleType, tmp_path: Path, pages: dict[str, str]) -> Path:
+    """Stage the book with ``pages`` (TOC names -> text) as its only notebooks."""
+    es5 = tmp_path / "es5"
+    es5.mkdir(parents=True)
+    (es5 / "tex-mml-chtml.js").write_text("")
+    notebooks = tmp_path / "notebooks"
+    notebooks.mkdir()
+    for name, text in pages.items():
+        (notebooks / f"{name}.md").write_text(text, encoding="utf-8")
+    stage = book_build.stage_source(tmp_path / "stage", es5, notebooks)
+    for page in ("intro", "cli", "reproduce"):  # book/'s own pages read the results
+        (stage / f"{page}.md").unlink()
+    return stage
+
+
+def _env(tmp_path: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env.update(SLIPGAIT_RESULTS=str(tmp_path), SLIPGAIT_REPO_ROOT=str(REPO_ROOT))
+    return env
+
+
+def _cached_outputs(cache_dir: Path) -> dict[str, list]:
+    from jupyter_cache import get_cache
+
+    cache = get_cache(str(cache_dir))
+    out = {}
+    for record in cache.list_cache_records():
+        nb = cache.get_cache_bundle(record.pk).nb
+        out[Path(record.uri).name] = [
+            (cell.source, cell.outputs) for cell in nb.cells if cell.cell_type == "code"
+        ]
+    return out
+
+
+def test_parallel_execution_gives_the_same_outputs_as_one_at_a_time(
+    book_build: ModuleType, tmp_path: Path
+) -> None:
+    pages = {
+        "model": (REPO_ROOT / "notebooks" / "model.md").read_text(encoding="utf-8"),
+        "claims": NOTEBOOK_HEADER
+        + "# Streams\n\n"
+        + _code(
+            "import os, sys\nprint('to stdout')\nprint('to stderr', file=sys.stderr)",
+            "os.getcwd().endswith('notebooks'), os.environ['SLIPGAIT_RESULTS']",
+        ),
+        "atlas": NOTEBOOK_HEADER + "# Plain text only\n\nNo code cell here.\n",
+    }
+    outputs = {}
+    for jobs in (1, 2):
+        stage = _stage_notebooks(book_build, tmp_path / f"jobs{jobs}", pages)
+        cache = tmp_path / f"jobs{jobs}" / "cache"
+        times = book_build.execute_notebooks(stage, _env(tmp_path), cache, jobs)
+        assert sorted(times) == ["notebooks/claims.md", "notebooks/model.md"]  # atlas: no code
+        outputs[jobs] = _cached_outputs(cache)
+    assert outputs[1] == outputs[2]
+    streams = {o.name: o.text for o in outputs[2]["claims.md"][0][1]}
+    assert streams == {"stdout": "to stdout\n", "stderr": "to stderr\n"}  # stderr is kept
+    result = outputs[2]["claims.md"][1][1][0]["data"]["text/plain"]
+    assert result == f"(True, {str(tmp_path)!r})"  # run in its staged folder, with the results
+    assert any("image/png" in o.get("data", {}) for _, cell in outputs[2]["model.md"] for o in cell)
+
+
+def test_notebooks_run_at_the_same_time(book_build: ModuleType, tmp_path: Path) -> None:
+    # each notebook waits for the other's file: only two at once can finish
+    def meeting(me: str, other: str) -> str:
+        return (
+            NOTEBOOK_HEADER
+            + f"# {me}\n\n"
+            + _code(
+                "import pathlib, time\n"
+                f"pathlib.Path({str(tmp_path / me)!r}).touch()\n"
+                "deadline = time.monotonic() + 120\n"
+                f"while not pathlib.Path({str(tmp_path / other)!r}).exists():\n"
+                "    assert time.monotonic() < deadline, 'the other notebook never started'\n"
+                "    time.sleep(0.1)"
+            )
+        )
+
+    pages = {"claims": meeting("claims", "atlas"), "atlas": meeting("atlas", "claims")}
+    stage = _stage_notebooks(book_build, tmp_path, pages)
+    times = book_build.execute_notebooks(stage, _env(tmp_path), tmp_path / "cache", jobs=2)
+    assert sorted(times) == ["notebooks/atlas.md", "notebooks/claims.md"]
+
+
+def test_a_failing_notebook_is_named_after_the_others_ran(
+    book_build: ModuleType, tmp_path: Path
+) -> None:
+    pages = {
+        "claims": NOTEBOOK_HEADER + "# Fails\n\n" + _code("x = 1", "1 / 0"),
+        "atlas": NOTEBOOK_HEADER + "# Runs\n\n" + _code("print('fine')"),
+    }
+    stage = _stage_notebooks(book_build, tmp_path, pages)
+    with pytest.raises(book_build.BookBuildError) as info:
+        book_build.execute_notebooks(stage, _env(tmp_path), tmp_path / "cache", jobs=2)
+    first, *rest = str(info.value).splitlines()
+    assert first == (
+        "notebook notebooks/claims.md failed in code cell 2 ('1 / 0'): "
+        "ZeroDivisionError: division by zero"
+    )
+    assert any("ZeroDivisionError" in line for line in rest)  # the traceback follows
+    assert list(_cached_outputs(tmp_path / "cache")) == ["atlas.md"]
+
+
+@pytest.mark.parametrize("jobs", ["0", "-1", "two", "1.5", ""])
+def test_bad_jobs_is_refused_in_one_line(
+    book_build: ModuleType, tmp_path: Path, jobs: str, capsys: pytest.CaptureFixture
+) -> None:
+    status = book_build.main(["--results", str(tmp_path), "--out", str(tmp_path), "--jobs", jobs])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert err.count("\n") == 1 and f"--jobs must be a positive integer, got {jobs!r}" in err
+    with pytest.raises(ValueError, match="--jobs must be a positive integer"):
+        book_build.build_book(tmp_path, tmp_path / "out", jobs=jobs)
 
 
 # --------------------------------------------------------------------------- built book
@@ -250,6 +384,24 @@ def test_every_existing_toc_page_is_built(book_build: ModuleType, book_html: Pat
     for name in expected:
         assert (book_html / f"{name}.html").is_file(), f"{name}.html was not built"
     assert (book_html / "index.html").is_file()
+
+
+def test_every_notebook_came_from_the_parallel_execution(
+    book_build: ModuleType, book_html: Path
+) -> None:
+    # myst-nb found every page's outputs in the cache that build.py filled; none it ran again
+    cache = book_html.parent / ".jupyter_cache"
+    if not cache.is_dir():
+        pytest.skip(f"{book_html} was not built by build.py here (no {cache})")
+    assert book_build.unexecuted_pages(cache) == []
+    notebooks = [
+        name
+        for name in CHAPTERS
+        if book_build._myst_notebook(book_html.parent / "source" / f"{name}.md") is not None
+    ]
+    assert len(notebooks) > 10 and sorted(_cached_outputs(cache)) == sorted(
+        f"{Path(name).name}.md" for name in notebooks
+    )
 
 
 def test_no_remote_resources_in_pages(built_pages: list[Path]) -> None:

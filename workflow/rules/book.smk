@@ -1,7 +1,7 @@
 # Last stage: the Jupyter Book (book/build.py), built offline with warnings as errors from
 # the notebooks, which read every other stage's outputs. The HTML lands in
-# book/_build/html/ of the working directory. The package's modules are sources too: the API
-# page is generated from their docstrings.
+# book/_build/html/ of the working directory; the notebooks are executed `threads` at a time.
+# The package's modules are sources too: the API page is generated from their docstrings.
 
 REPO_DIR = Path(workflow.basedir).resolve().parent
 BOOK_SOURCES = sorted(
@@ -32,7 +32,8 @@ rule book:
         results=lambda wildcards: RESULTS,
         energy=config["book_energy"],
         out=lambda wildcards, output: str(Path(output[0]).parents[2]),
-    threads: 1
+    # notebooks executed this many at a time (book/build.py --jobs); nothing else runs then
+    threads: 2
     resources:
         mem_mb=lambda wildcards, attempt: 4000 * attempt,
         runtime=lambda wildcards, attempt: 30 * attempt,

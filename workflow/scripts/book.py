@@ -18,7 +18,11 @@ def main(smk) -> None:
     build = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(build)
     os.environ[BOOK_ENERGY_ENV] = str(smk.params.energy)
-    html = build.build_book(Path(smk.params.results).resolve(), Path(smk.params.out).resolve())
+    html = build.build_book(
+        Path(smk.params.results).resolve(),
+        Path(smk.params.out).resolve(),
+        jobs=smk.threads,  # notebooks executed at once, each in its own kernel
+    )
     LOG.info("book built: %s", html / "index.html")
 
 

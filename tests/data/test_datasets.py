@@ -76,7 +76,12 @@ def test_chunks_cover_grid_once(count, n):
     sizes = [b - a for a, b in bounds]
     assert min(sizes) >= 1 and max(sizes) - min(sizes) <= 1
     pieces = [chunk_alphas(55.0, 90.0, count, i, n) for i in range(n)]
-    np.testing.assert_array_equal(np.concatenate(pieces), alpha_grid(55.0, 90.0, count))
+    # interleaved: every n-th angle, the sizes of chunk_bounds, the grid once bit for bit
+    grid = alpha_grid(55.0, 90.0, count)
+    assert sorted(p.size for p in pieces) == sorted(sizes)
+    for i, piece in enumerate(pieces):
+        np.testing.assert_array_equal(piece, grid[i::n])
+    np.testing.assert_array_equal(np.sort(np.concatenate(pieces)), grid)
 
 
 def test_chunk_rejects():
@@ -204,6 +209,18 @@ def test_merge_equals_single_sweep(mesh, maps):
     assert merged.attrs["n_chunks"] == 3
     assert params_from_attrs(merged) == P
     assert merged["R_outcome"].attrs["flag_meanings"] == maps["R_outcome"].attrs["flag_meanings"]
+
+
+def test_merge_of_contiguous_chunks_equals_single_sweep(mesh, maps):
+    # chunks of any layout: here contiguous blocks, given in reverse order
+    blocks = [ALPHAS[:2], ALPHAS[2:5], ALPHAS[5:]]
+    chunks = [sweep_maps(mesh, b, P, TOL, threads=1) for b in blocks if b.size]
+    merged = merge_maps(chunks[::-1], expected_alphas=ALPHAS)
+    for name in maps.data_vars:
+        np.testing.assert_array_equal(merged[name].values, maps[name].values, err_msg=name)
+        assert merged[name].dtype == maps[name].dtype, name
+    for name in ("r", "vy", "r_hat", "vy_hat"):
+        np.testing.assert_array_equal(merged[name].values, maps[name].values)
 
 
 def test_merge_detects_missing_and_repeated_chunks(mesh):

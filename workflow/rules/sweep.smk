@@ -1,6 +1,7 @@
 # Stage 2: one-step maps R_alpha and D_alpha of every mesh vertex. The angle grid
-# is split into sweep.chunks contiguous ranges, one job each (so -jN keeps N cores
-# busy and a cluster runs them side by side); the chunks are merged into maps.nc.
+# is split into sweep.chunks interleaved parts (chunk i of n: every n-th angle from the i-th,
+# so that the chunks cost about the same), one job each (so -jN keeps N cores busy and a
+# cluster runs them side by side); the chunks are merged into maps.nc.
 
 
 rule sweep_chunk:

@@ -156,7 +156,8 @@ properties:
     properties:
       chunks:
         description: >
-          Number of jobs the angle grid is split into (contiguous ranges); at most
+          Number of jobs the angle grid is split into (interleaved: chunk i of n holds
+          every n-th angle from the i-th, so the chunks cost about the same); at most
           alpha.count. More chunks than cores keeps every core busy.
         type: integer
         minimum: 1

@@ -16,9 +16,10 @@ reads with :func:`open_maps` (a file) or :func:`maps_by_gait` (a dataset)::
     walk = open_maps("results/E820/maps.nc", gait="W")  # r_after, vy_after, outcome, ...
     walk["outcome"].sel(alpha=70.0, method="nearest")
 
-The workflow sweeps the angle grid in contiguous chunks (:func:`chunk_bounds`),
-one dataset per chunk, and joins them with :func:`merge_maps`, which checks that
-the chunks cover the grid exactly once, on the same mesh, with the same
+The workflow sweeps the angle grid in interleaved chunks (:func:`chunk_alphas`: chunk i of
+n holds every n-th angle from the i-th, so that every chunk costs about the same: steep
+angles are cheap), one dataset per chunk, and joins them with :func:`merge_maps`, which
+checks that the chunks cover the grid exactly once, on the same mesh, with the same
 parameters and tolerances.
 """
 
@@ -116,6 +117,9 @@ def alpha_grid(alpha_min: float, alpha_max: float, count: int) -> np.ndarray:
 def chunk_bounds(count: int, n_chunks: int) -> list[tuple[int, int]]:
     """Split ``range(count)`` into contiguous chunks of nearly equal size.
 
+    The sizes are those of the interleaved chunks of :func:`chunk_alphas` too (the
+    workflow's memory estimates use them).
+
     Parameters
     ----------
     count : int
@@ -162,8 +166,12 @@ def chunk_alphas(
     Returns
     -------
     numpy.ndarray
-        The chunk's slice of :func:`alpha_grid` [degree] (exactly equal values, so
-        merged chunks reproduce the grid bit for bit).
+        Every ``n_chunks``-th angle of :func:`alpha_grid` from the ``chunk``-th [degree]
+        (exactly equal values, so merged chunks reproduce the grid bit for bit).
+        Interleaved rather than contiguous: the cost of a step depends strongly on the
+        angle (the steep angles of one end of the grid are about a third of the cost of
+        the middle ones), and chunks of equal cost keep both cores busy to the end of the
+        sweep.
 
     Raises
     ------
@@ -173,8 +181,7 @@ def chunk_alphas(
     bounds = chunk_bounds(count, n_chunks)
     if not 0 <= int(chunk) < len(bounds):
         raise ValueError(f"chunk index must be in 0..{len(bounds) - 1}, got {chunk!r}")
-    start, stop = bounds[int(chunk)]
-    return alpha_grid(alpha_min, alpha_max, count)[start:stop]
+    return alpha_grid(alpha_min, alpha_max, count)[int(chunk) :: len(bounds)]
 
 
 def maps_dataset(
@@ -291,6 +298,39 @@ def sweep_maps(
     return maps_dataset(out, mesh, alphas, params, tol)
 
 
+def _join_along_alpha(chunks: Sequence[xr.Dataset], all_alphas: np.ndarray) -> xr.Dataset:
+    """The chunks' variables side by side along ``alpha``, in increasing angle.
+
+    Each variable is allocated once and every chunk's rows are written where their angles
+    go (interleaved chunks included); ``xr.concat`` and ``sortby`` would copy each variable
+    of a maps file (2 GB at the paper's resolution) two or three times. Variables without
+    an ``alpha`` dimension, and the other coordinates, are the first chunk's.
+    """
+    order = np.argsort(all_alphas, kind="stable")
+    position = np.empty_like(order)
+    position[order] = np.arange(order.size)
+    # the rows of all_alphas that each chunk holds, in its own order
+    starts = np.cumsum([0] + [ds.sizes["alpha"] for ds in chunks])
+    first = chunks[0]
+    data_vars = {}
+    for name, var in first.data_vars.items():
+        if "alpha" not in var.dims:
+            data_vars[name] = var
+            continue
+        axis = var.dims.index("alpha")
+        shape = list(var.shape)
+        shape[axis] = all_alphas.size
+        values = np.empty(shape, dtype=var.dtype)
+        for k, ds in enumerate(chunks):
+            where = [slice(None)] * var.ndim
+            where[axis] = position[starts[k] : starts[k + 1]]
+            values[tuple(where)] = ds[name].transpose(*var.dims).values
+        data_vars[name] = xr.Variable(var.dims, values, attrs=var.attrs, encoding=var.encoding)
+    coords = {name: c.variable for name, c in first.coords.items() if "alpha" not in c.dims}
+    coords["alpha"] = xr.Variable("alpha", all_alphas[order], attrs=first["alpha"].attrs)
+    return xr.Dataset(data_vars, coords=coords, attrs=dict(first.attrs))
+
+
 def merge_maps(
     chunks: Sequence[xr.Dataset], expected_alphas: np.ndarray | None = None
 ) -> xr.Dataset:
@@ -331,23 +371,11 @@ def merge_maps(
         diff = settings_differences(ds, first)
         if diff:
             raise ValueError(f"chunk {i} was computed with other settings: {', '.join(diff)}")
-    # in the order of their first angle: contiguous chunks then concatenate already sorted,
-    # and sortby (which copies every variable twice) is needed only for interleaved ones
-    ordered = sorted(chunks, key=lambda ds: float(ds["alpha"].values.min(initial=np.inf)))
-    merged = xr.concat(
-        ordered,
-        dim="alpha",
-        data_vars="all",
-        coords="minimal",
-        compat="equals",
-        join="exact",
-        combine_attrs="override",
-    )
-    if not np.all(np.diff(merged["alpha"].values) > 0):
-        merged = merged.sortby("alpha")
-    alphas = merged["alpha"].values
-    if np.unique(alphas).size != alphas.size:
+    all_alphas = np.concatenate([np.asarray(ds["alpha"].values) for ds in chunks])
+    if np.unique(all_alphas).size != all_alphas.size:
         raise ValueError("chunks overlap: some angle of attack appears more than once")
+    merged = _join_along_alpha(chunks, all_alphas)
+    alphas = merged["alpha"].values
     if expected_alphas is not None:
         expected = np.asarray(expected_alphas, dtype=np.float64).reshape(-1)
         if alphas.shape != expected.shape or not np.array_equal(alphas, expected):

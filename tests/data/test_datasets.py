@@ -21,6 +21,7 @@ from slipgait.data.datasets import (
     chunk_bounds,
     maps_dataset,
     merge_maps,
+    read_chunks,
     sweep_maps,
 )
 from slipgait.data.io import open_dataset, write_netcdf
@@ -221,6 +222,23 @@ def test_merge_of_contiguous_chunks_equals_single_sweep(mesh, maps):
         assert merged[name].dtype == maps[name].dtype, name
     for name in ("r", "vy", "r_hat", "vy_hat"):
         np.testing.assert_array_equal(merged[name].values, maps[name].values)
+
+
+def test_read_chunks_equals_the_merged_file(mesh, maps, tmp_path):
+    # what the workflow's analyses read: the chunk files, some variables, as one dataset
+    paths = []
+    for i, chunk in enumerate(_chunks(mesh, 3)):
+        paths.append(write_netcdf(chunk, tmp_path / f"maps_{i:03d}.nc"))
+    some = ["R_r", "D_outcome", "D_gait"]
+    joined = read_chunks(paths[::-1], only=some)
+    assert sorted(joined.data_vars) == sorted(some)
+    for name in some:
+        np.testing.assert_array_equal(joined[name].values, maps[name].values, err_msg=name)
+    np.testing.assert_array_equal(joined["vy_hat"].values, maps["vy_hat"].values)
+    grid = read_chunks(paths, only=[])
+    assert not grid.data_vars and np.array_equal(grid["alpha"].values, ALPHAS)
+    with pytest.raises(ValueError, match="lacks the variables"):
+        read_chunks(paths, only=["R_speed"])
 
 
 def test_merge_detects_missing_and_repeated_chunks(mesh):

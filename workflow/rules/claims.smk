@@ -5,7 +5,7 @@ from slipgait.data.paths import ORBITS
 
 rule claims:
     input:
-        maps=pset_path(MAPS),
+        chunks=pset_chunks(),
         regions=pset_path(REGIONS),
         # the area weights of the fractions of the disk and the triangles of the plateau
         mesh=pset_path(MESH),

@@ -260,6 +260,17 @@ def pset_path(name, pset="{pset}"):
     return param_set_pattern(RESULTS, name, pset)
 
 
+def pset_chunks(pset="{pset}"):
+    """The sweep chunks of one parameter set (the wildcard unless ``pset`` names a set).
+
+    The analyses read the chunks themselves (slipgait.data.datasets.read_chunks), so they
+    do not wait for maps.nc: the merge, which only the book and the users read, runs
+    whenever a core is free.
+    """
+    escaped = "{{pset}}" if pset == "{pset}" else pset
+    return expand(pset_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}", pset=escaped), chunk=CHUNKS)
+
+
 def pset_log(job, pset="{pset}"):
     """Log file of a job of one parameter set (slipgait.data.paths.log_name in its folder)."""
     return pset_path(log_name(job), pset)

@@ -20,7 +20,7 @@ rule energy_summary:
     input:
         regions=pset_path(REGIONS),
         mesh=pset_path(MESH),
-        maps=pset_path(MAPS),
+        chunks=pset_chunks(),
         # the set's fixed points if some rule of the workflow writes {pset}/fixed_points.nc
         # (an empty list otherwise); evaluated once all rules are defined
         fixed_points=lambda wildcards: [

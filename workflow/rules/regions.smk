@@ -4,7 +4,7 @@
 
 rule regions:
     input:
-        maps=pset_path(MAPS),
+        chunks=pset_chunks(),
         mesh=pset_path(MESH),
     output:
         pset_path(REGIONS),

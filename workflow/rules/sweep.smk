@@ -31,9 +31,7 @@ rule sweep_chunk:
 
 rule merge_maps:
     input:
-        chunks=expand(
-            pset_path(f"{CHUNKS_DIR}/{CHUNK_TEMPLATE}", pset="{{pset}}"), chunk=CHUNKS
-        ),
+        chunks=pset_chunks(),
     output:
         pset_path(MAPS),
     log:
@@ -42,8 +40,7 @@ rule merge_maps:
         pset_benchmark("merge_maps"),
     params:
         grid=alpha_params,
-    # the path to the regions, which most results wait for, goes first
-    priority: 10
+    # no analysis waits for maps.nc (they read the chunks): it fills a free core
     threads: 1
     resources:
         mem_mb=merge_mem_mb,

@@ -25,7 +25,7 @@ VARIANT_TARGETS = [CLAIM_VARIANTS]
 
 rule claim_variants:
     input:
-        maps=pset_path(MAPS, BOOK_ENERGY_TAG),
+        chunks=pset_chunks(BOOK_ENERGY_TAG),
         regions=pset_path(REGIONS, BOOK_ENERGY_TAG),
         mesh=pset_path(MESH, BOOK_ENERGY_TAG),
         fixed_points=pset_path(FIXED_POINTS, BOOK_ENERGY_TAG),

@@ -6,6 +6,7 @@ from _wflog import run
 
 from slipgait import Params, Tolerances
 from slipgait.analyses.claims import evaluate_claims
+from slipgait.data.datasets import read_chunks
 from slipgait.data.io import open_dataset, read_json, write_json
 from slipgait.data.provenance import provenance_attrs
 
@@ -16,7 +17,7 @@ def main(smk) -> None:
     params = Params(**smk.params.model)
     tol = Tolerances(**smk.params.tolerances)
     # the claims read only the maps' angle grid: no variable is decompressed
-    maps = open_dataset(smk.input.maps, only=[])
+    maps = read_chunks(smk.input.chunks, only=[])
     regions = open_dataset(smk.input.regions)
     mesh = open_dataset(smk.input.mesh)
     fixed_points = open_dataset(smk.input.fixed_points)

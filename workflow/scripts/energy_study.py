@@ -14,6 +14,7 @@ from _wflog import run
 from slipgait import Params, Tolerances
 from slipgait.analyses.energy_study import coexistence_summary, summarize_energy
 from slipgait.analyses.table import table_variables
+from slipgait.data.datasets import read_chunks
 from slipgait.data.energy_study import join_study
 from slipgait.data.io import open_dataset, write_netcdf
 from slipgait.data.provenance import with_provenance
@@ -33,7 +34,7 @@ def summary(smk) -> None:
         open_dataset(smk.input.regions),
         open_dataset(smk.input.mesh),
         # the plateau angles read the maps through the one-step tables: only their variables
-        open_dataset(smk.input.maps, only=table_variables()),
+        read_chunks(smk.input.chunks, only=table_variables()),
         params,
         tol,
         fixed_points=fixed_points,

@@ -8,6 +8,7 @@ from slipgait import Params, Tolerances
 from slipgait.analyses.regions import compute_regions
 from slipgait.analyses.table import table_variables
 from slipgait.data.attrs import apply_cf_attrs
+from slipgait.data.datasets import read_chunks
 from slipgait.data.io import open_dataset, write_netcdf
 from slipgait.data.provenance import with_provenance
 
@@ -18,7 +19,7 @@ def main(smk) -> None:
     params = Params(**smk.params.model)
     tol = Tolerances(**smk.params.tolerances)
     # the regions read the maps through the one-step tables: only their variables
-    maps = open_dataset(smk.input.maps, only=table_variables())
+    maps = read_chunks(smk.input.chunks, only=table_variables())
     mesh = open_dataset(smk.input.mesh)
     regions = compute_regions(
         maps, mesh, params, tol, max_steps=smk.params.max_steps, threads=smk.threads

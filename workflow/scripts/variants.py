@@ -19,7 +19,7 @@ from slipgait.analyses.claims.variants import (
 )
 from slipgait.analyses.regions import compute_regions
 from slipgait.analyses.table import table_variables
-from slipgait.data.datasets import alpha_grid, sweep_maps
+from slipgait.data.datasets import alpha_grid, read_chunks, sweep_maps
 from slipgait.data.io import open_dataset, read_json, write_json
 from slipgait.data.provenance import provenance_attrs
 from slipgait.mesh import disk_mesh
@@ -53,7 +53,7 @@ def main(smk) -> None:
     options = smk.params.options
     threads = smk.threads
     # the variants read the maps through the one-step tables: only their variables
-    maps = open_dataset(smk.input.maps, only=table_variables())
+    maps = read_chunks(smk.input.chunks, only=table_variables())
     regions = open_dataset(smk.input.regions)
     mesh = open_dataset(smk.input.mesh)
     fixed_points = open_dataset(smk.input.fixed_points)

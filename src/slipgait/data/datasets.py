@@ -20,7 +20,9 @@ The workflow sweeps the angle grid in interleaved chunks (:func:`chunk_alphas`: 
 n holds every n-th angle from the i-th, so that every chunk costs about the same: steep
 angles are cheap), one dataset per chunk, and joins them with :func:`merge_maps`, which
 checks that the chunks cover the grid exactly once, on the same mesh, with the same
-parameters and tolerances.
+parameters and tolerances. The workflow's analyses read the chunks directly, as one dataset
+(:func:`read_chunks`, with only the variables they use), so that they do not wait for the
+merged ``maps.nc``.
 """
 
 from __future__ import annotations
@@ -58,6 +60,7 @@ __all__ = [
     "maps_by_gait",
     "maps_dataset",
     "merge_maps",
+    "read_chunks",
     "open_maps",
     "require_usable",
     "sweep_maps",
@@ -182,6 +185,36 @@ def chunk_alphas(
     if not 0 <= int(chunk) < len(bounds):
         raise ValueError(f"chunk index must be in 0..{len(bounds) - 1}, got {chunk!r}")
     return alpha_grid(alpha_min, alpha_max, count)[int(chunk) :: len(bounds)]
+
+
+def read_chunks(paths: Sequence[str | Path], only: Sequence[str] | None = None) -> xr.Dataset:
+    """The maps of one parameter set read from its sweep chunks, joined as :func:`merge_maps`.
+
+    The workflow's analyses read the chunks rather than the merged ``maps.nc``, so they do
+    not wait for the merge (which only the book and the users read).
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        The chunk files, in any order; each is verified against its checksum
+        (:func:`slipgait.data.io.open_dataset`).
+    only : sequence of str, optional
+        Read only these variables of each chunk (e.g.
+        :func:`slipgait.analyses.table.table_variables`; an empty list: the angle grid and
+        the points only).
+
+    Returns
+    -------
+    xarray.Dataset
+        The joined maps, sorted by ``alpha``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`merge_maps` (no chunks, chunks that do not belong together), or if a
+        chunk lacks a variable of ``only``.
+    """
+    return merge_maps([open_dataset(path, only=only) for path in paths])
 
 
 def maps_dataset(

@@ -295,8 +295,13 @@ def readme_block() -> str:
         if not path.exists():
             continue
         rec = json.loads(path.read_text())
+        several = len({row["folder"] for row in rec["rules"] if row["folder"]}) > 1
+
+        def where(row: dict, several: bool = several) -> str:
+            return f" ({row['folder']})" if several and row["folder"] else ""
+
         top = ", ".join(
-            f"{row['rule']} {row['cpu_s']:.0f} s"
+            f"{row['rule']}{where(row)} {row['cpu_s']:.0f} s"
             + (f" ({row['jobs']} jobs)" if row["jobs"] > 1 else "")
             for row in rec["rules"][:3]
         )

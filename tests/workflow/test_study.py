@@ -69,7 +69,10 @@ def test_results_are_keyed_by_parameter_set(study_run):
             "k": k,
             "energy": energy,
         }
-        for name in (paths.MESH, paths.MAPS, paths.REGIONS, paths.ENERGY_SUMMARY):
+        # the study reads the sweep chunks, not the merged maps (which `all` builds)
+        first_chunk = paths.CHUNK_TEMPLATE.format(chunk=paths.chunk_label(0))
+        first_chunk = f"{paths.CHUNKS_DIR}/{first_chunk}"
+        for name in (paths.MESH, first_chunk, paths.REGIONS, paths.ENERGY_SUMMARY):
             params = params_from_attrs(open_dataset(results / folder / name))
             assert (params.energy, params.k) == (energy, k), f"{folder}/{name}"
             assert (params.m, params.r0, params.g) == (80.0, 1.0, 9.81)

@@ -87,11 +87,13 @@ def test_mesh_output(tiny_results):
 
 def test_chunks_cover_the_grid(tiny_workdir):
     seen = []
-    for path in CHUNK_FILES:
+    for i, path in enumerate(CHUNK_FILES):
         chunk = open_dataset(tiny_workdir / path)
         assert chunk.sizes["point"] == N_POINT
+        # interleaved: chunk i holds every N_CHUNKS-th angle from the i-th
+        np.testing.assert_array_equal(chunk["alpha"].values, ALPHAS[i::N_CHUNKS])
         seen.extend(chunk["alpha"].values.tolist())
-    np.testing.assert_array_equal(seen, ALPHAS)
+    np.testing.assert_array_equal(np.sort(seen), ALPHAS)
 
 
 def test_maps_output(tiny_results):
